@@ -1,0 +1,77 @@
+"""Inverse problems: the law parameter that gives a target largest tensile force.
+
+SI units.  Closed forms wherever they exist; the linear-cohesion inversion is preload-aware
+because its largest tensile force depends on the largest overlap of the loading.
+"""
+import math
+
+from .dmt import dmt_pulloff_force
+from .linear_cohesion import LinearCohesionCurve
+
+
+def _check_target(force_N):
+    if not (force_N > 0.0 and math.isfinite(force_N)):
+        raise ValueError("target force must be a positive finite number of newtons, got %r" % force_N)
+
+
+def jkr_surface_energy_for_force(force_N, R_eff):
+    """gamma such that 3 pi gamma R* = ``force_N``  [J/m2]."""
+    _check_target(force_N)
+    return force_N / (3.0 * math.pi * R_eff)
+
+
+def eq8_surface_energy_for_force(force_N, R_eff):
+    """gamma such that the paper's eq (8), 1.5 pi gamma R*, equals ``force_N``  [J/m2]."""
+    _check_target(force_N)
+    return force_N / (1.5 * math.pi * R_eff)
+
+
+def dmt_surface_energy_for_force(force_N, R_eff):
+    """gamma such that 4 pi gamma R* = ``force_N``  [J/m2]."""
+    _check_target(force_N)
+    return force_N / (4.0 * math.pi * R_eff)
+
+
+def linear_energy_density_for_force(force_N, E_eff, R_eff, R_particle, max_overlap_m=math.inf):
+    """k such that the largest tensile force of an unloading from ``max_overlap_m`` is ``force_N``.
+
+    Unlimited preload: k = (3 F E*^2 R* / (2 pi^3 R^3))^(1/3).  If that k puts delta* above
+    ``max_overlap_m``, the force is -F(delta_max), linear in k, and
+    k = (F + (4/3) E* sqrt(R*) delta_max^(3/2)) / (2 pi R delta_max).  The two branches meet
+    where delta*(k) = delta_max, so the result is continuous and increasing in the target.
+    """
+    _check_target(force_N)
+    k = (3.0 * force_N * E_eff ** 2 * R_eff / (2.0 * math.pi ** 3 * R_particle ** 3)) ** (1.0 / 3.0)
+    if LinearCohesionCurve(k, E_eff, R_eff, R_particle).overlap_at_force_minimum <= max_overlap_m:
+        return k
+    if not max_overlap_m > 0.0:
+        raise ValueError("a largest overlap > 0 is needed for a tensile force, got %r m" % max_overlap_m)
+    hertz = 4.0 / 3.0 * E_eff * math.sqrt(R_eff) * max_overlap_m ** 1.5
+    return (force_N + hertz) / (2.0 * math.pi * R_particle * max_overlap_m)
+
+
+def parameter_for_force(law, force_N, E_eff, R_eff, R_particle=None, max_overlap_m=math.inf):
+    """Dispatch by law name: returns (parameter name, value)."""
+    if law == "jkr":
+        return "surface_energy_J_m2", jkr_surface_energy_for_force(force_N, R_eff)
+    if law == "dmt":
+        return "surface_energy_J_m2", dmt_surface_energy_for_force(force_N, R_eff)
+    if law == "linear":
+        if R_particle is None:
+            raise ValueError("linear cohesion needs the particle radius")
+        return "energy_density_J_m3", linear_energy_density_for_force(
+            force_N, E_eff, R_eff, R_particle, max_overlap_m)
+    raise ValueError("no inversion for law %r (choose jkr, linear or dmt)" % law)
+
+
+def sensitivity_log_log(law):
+    """d ln F / d ln(parameter) of the analytic pull-off: 1 for JKR and DMT, 3 for linear
+    cohesion with unlimited preload (F proportional to k^3)."""
+    return {"jkr": 1.0, "dmt": 1.0, "linear": 3.0}[law]
+
+
+__all__ = [
+    "jkr_surface_energy_for_force", "eq8_surface_energy_for_force",
+    "dmt_surface_energy_for_force", "linear_energy_density_for_force",
+    "parameter_for_force", "sensitivity_log_log", "dmt_pulloff_force",
+]

@@ -1,0 +1,161 @@
+"""Analytic references for the two-sphere pull-off test, from resolved parameters.
+
+One place turns a :class:`analysis.params.Params` (or any dict with the same dotted keys) into
+the contact set-up (E*, R* of the sphere-sphere and sphere-plate contacts, the Rayleigh step,
+the targets) and into the pull-off reference of each law.  The YADE scripts, the summaries, the
+CLI and the tests all take their numbers from here.
+"""
+import math
+
+from . import contact, dmt, inverse, jkr, linear_cohesion, targets
+
+#: Gravity is switched off ('auto') when one sphere's weight is below this fraction of the
+#: reference force: it then changes the measured pull-off by less than that fraction.
+GRAVITY_NEGLIGIBLE_RATIO = 1e-3
+
+
+def contact_setup(p):
+    """Effective properties and time scales of the scene  (dict of floats, SI)."""
+    R = p["particle.radius_m"]
+    E, nu = p["particle.youngs_modulus_Pa"], p["particle.poisson_ratio"]
+    Ep, nup = p["plate.youngs_modulus_Pa"], p["plate.poisson_ratio"]
+    G = contact.shear_modulus(E, nu)
+    mass = 4.0 / 3.0 * math.pi * R ** 3 * p["particle.density_kg_m3"]
+    return {
+        "radius_m": R,
+        "mass_kg": mass,
+        "shear_modulus_Pa": G,
+        "sphere_effective_modulus_Pa": contact.effective_modulus(E, nu, E, nu),
+        "sphere_effective_radius_m": contact.effective_radius(R, R),
+        "plate_effective_modulus_Pa": contact.effective_modulus(E, nu, Ep, nup),
+        "plate_effective_radius_m": contact.effective_radius(R),
+        "dt_rayleigh_s": contact.rayleigh_time_step(R, p["particle.density_kg_m3"], G, nu),
+        "weight_N": targets.particle_weight(R, p["particle.density_kg_m3"], p["simulation.gravity_m_s2"]),
+    }
+
+
+def target_forces(p):
+    """F_vdW,1 (Rumpf-Molerus, eqs 1-2) and F_vdW,2 (Hamaker, eq 3)  [N], with sigma_t."""
+    sigma_t = targets.tensile_strength(p["material.cohesion_Pa"], p["material.internal_friction_angle_deg"])
+    return {
+        "tensile_strength_Pa": sigma_t,
+        "F_vdW1_N": targets.rumpf_molerus_force(sigma_t, p["material.sauter_diameter_m"], p["material.porosity"]),
+        "F_vdW2_N": targets.hamaker_force(p["material.hamaker_constant_J"], p["material.curvature_radius_m"],
+                                          p["material.separation_distance_m"]),
+    }
+
+
+def law_parameter_name(law):
+    return {"jkr": "surface_energy_J_m2", "dmt": "surface_energy_J_m2",
+            "linear": "energy_density_J_m3", "hertz": None}[law]
+
+
+def sphere_parameter(p, law):
+    name = law_parameter_name(law)
+    return None if name is None else p["%s.%s" % (law, name)]
+
+
+class LawReference:
+    """The analytic pull-off of one law for the sphere-sphere contact and its plate contact.
+
+    Attributes (SI): ``law``, ``parameter_name``, ``sphere_parameter``, ``plate_parameter``,
+    ``plate_parameter_auto`` (bool), ``reference_force_N`` (largest tensile force of the
+    sphere-sphere contact, positive), ``plate_reference_force_N``, ``characteristic_overlap_m``
+    (the overlap scale of the sphere-sphere curve, > 0), ``sphere_curve`` / ``plate_curve``
+    (JKRCurve / LinearCohesionCurve / None), ``points`` (characteristic points, a dict).
+    """
+
+    def __init__(self, p, law=None, max_overlap_m=math.inf, plate_max_overlap_m=math.inf,
+                 dmt_plate_effective_radius_m=None):
+        law = law or p["simulation.law"]
+        s = contact_setup(p)
+        self.law = law
+        self.parameter_name = law_parameter_name(law)
+        self.sphere_parameter = sphere_parameter(p, law)
+        Es, Rs = s["sphere_effective_modulus_Pa"], s["sphere_effective_radius_m"]
+        Ep, Rp = s["plate_effective_modulus_Pa"], s["plate_effective_radius_m"]
+        R = s["radius_m"]
+        factor = p["simulation.plate_strength_factor"]
+        plate_key = {"jkr": "jkr.plate_surface_energy_J_m2", "dmt": "dmt.plate_surface_energy_J_m2",
+                     "linear": "linear.plate_energy_density_J_m3"}.get(law)
+        plate_given = p.get(plate_key) if plate_key else None
+        self.plate_parameter_auto = plate_key is not None and plate_given is None
+        self.sphere_curve = self.plate_curve = None
+        self.points = {}
+        if law == "jkr":
+            self.sphere_curve = jkr.JKRCurve(self.sphere_parameter, Es, Rs)
+            breakoff = p["jkr.breakoff"]
+            self.reference_force_N = self.sphere_curve.pulloff_force
+            self.points = self.sphere_curve.points(breakoff)
+            self.characteristic_overlap_m = -self.sphere_curve.overlap_at_force_minimum
+            gp = plate_given if plate_given is not None else inverse.jkr_surface_energy_for_force(
+                factor * self.reference_force_N, Rp)
+            self.plate_parameter = gp
+            self.plate_curve = jkr.JKRCurve(gp, Ep, Rp)
+            self.plate_reference_force_N = self.plate_curve.pulloff_force
+        elif law == "linear":
+            k = self.sphere_parameter
+            self.sphere_curve = linear_cohesion.LinearCohesionCurve(k, Es, Rs, R)
+            self.reference_force_N = self.sphere_curve.largest_tensile_force(max_overlap_m)
+            self.points = self.sphere_curve.points(None if math.isinf(max_overlap_m) else max_overlap_m)
+            self.characteristic_overlap_m = self.sphere_curve.overlap_at_force_minimum
+            if plate_given is not None:
+                kp = plate_given
+            elif self.reference_force_N > 0.0:
+                kp = inverse.linear_energy_density_for_force(factor * self.reference_force_N, Ep, Rp, R,
+                                                             plate_max_overlap_m)
+            else:
+                kp = 0.0
+            self.plate_parameter = kp
+            self.plate_curve = linear_cohesion.LinearCohesionCurve(kp, Ep, Rp, R)
+            self.plate_reference_force_N = self.plate_curve.largest_tensile_force(plate_max_overlap_m)
+        elif law == "dmt":
+            g = self.sphere_parameter
+            self.reference_force_N = dmt.dmt_pulloff_force(g, Rs)
+            Rp_yade = dmt_plate_effective_radius_m or dmt.yade_facet_effective_radius(R)
+            gp = plate_given if plate_given is not None else (
+                factor * self.reference_force_N / (4.0 * math.pi * Rp_yade))
+            self.plate_parameter = gp
+            self.plate_reference_force_N = dmt.dmt_pulloff_force(gp, Rp_yade)
+            self.points = {"pulloff_force_N": -self.reference_force_N,
+                           "plate_effective_radius_yade_m": Rp_yade}
+            # DMT has no overlap scale of its own: use the Hertz overlap under the pull-off force.
+            self.characteristic_overlap_m = contact.hertz_overlap_for_force(self.reference_force_N or 1e-12, Es, Rs)
+        elif law == "hertz":
+            self.reference_force_N = 0.0
+            self.plate_parameter = None
+            self.plate_reference_force_N = 0.0
+            self.characteristic_overlap_m = None
+        else:
+            raise ValueError("unknown law %r" % law)
+        self.eq8_force_N = self.sphere_curve.eq8_pullout_force if law == "jkr" else None
+
+    def as_dict(self):
+        out = {
+            "law": self.law,
+            "parameter_name": self.parameter_name,
+            "sphere_parameter": self.sphere_parameter,
+            "plate_parameter": self.plate_parameter,
+            "plate_parameter_auto": self.plate_parameter_auto,
+            "reference_force_N": self.reference_force_N,
+            "plate_reference_force_N": self.plate_reference_force_N,
+            "characteristic_overlap_m": self.characteristic_overlap_m,
+        }
+        if self.eq8_force_N is not None:
+            out["eq8_pullout_force_N"] = self.eq8_force_N
+        out["points"] = self.points
+        return out
+
+
+def gravity_on(p, reference_force_N):
+    """Whether gravity is simulated, and why (a short sentence for the summary)."""
+    mode = p["simulation.gravity"]
+    if mode != "auto":
+        return mode == "on", "gravity forced %s by simulation.gravity" % mode
+    if p["simulation.protocol"] == "seed":
+        return True, "gravity on: the seed protocol rests the spheres in their sockets under gravity"
+    w = contact_setup(p)["weight_N"]
+    if reference_force_N <= 0.0 or w >= GRAVITY_NEGLIGIBLE_RATIO * reference_force_N:
+        return True, "gravity on: weight %.3g N is at least %.0e of the reference force" % (w, GRAVITY_NEGLIGIBLE_RATIO)
+    return False, ("gravity off: weight %.3g N is below %.0e of the reference force %.3g N"
+                   % (w, GRAVITY_NEGLIGIBLE_RATIO, reference_force_N))

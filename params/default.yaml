@@ -1,0 +1,89 @@
+# Default parameters of the study: the glass beads of Lupo et al. (2019), Table 1, and the
+# simulated two-sphere pull-off test.  SI units; every physical value carries its unit and its
+# source: table1 (Table 1), paper (the paper's text), derived (computed; the note says how),
+# assumed (our choice: Table 2 of the paper, the simulation properties, is missing from its text).
+# Validate with:  python -m analysis validate params/default.yaml
+profile: default
+
+material:
+  name: Soda lime glass beads
+  sauter_diameter_m:            {value: 125.0e-6, unit: m,     source: table1}
+  volume_mean_diameter_m:       {value: 129.0e-6, unit: m,     source: table1}
+  bulk_density_kg_m3:           {value: 2500.0,   unit: kg/m3, source: table1}
+  cohesion_Pa:                  {value: 75.0,     unit: Pa,    source: table1}
+  internal_friction_angle_deg:  {value: 25.0,     unit: deg,   source: table1}
+  porosity:
+    value: 0.2986
+    unit: "-"
+    source: derived
+    note: not printed in the paper; the value for which eq (2) gives its F_vdW,1 = 1.07e-6 N
+  hamaker_constant_J:           {value: 6.5e-20,  unit: J,     source: table1}
+  separation_distance_m:        {value: 2.0e-10,  unit: m,     source: table1}
+  curvature_radius_m:
+    value: 50.0e-6
+    unit: m
+    source: derived
+    note: the value for which eq (3) gives the paper's F_vdW,2 = 6.77e-6 N; equals the particle radius
+
+particle:
+  radius_m:
+    value: 50.0e-6
+    unit: m
+    source: paper
+    note: "d_p = 100 um: 'particles with an average diameter of 100 um' (conclusions)"
+  density_kg_m3:
+    value: 2500.0
+    unit: kg/m3
+    source: paper
+    note: the glass density of Table 1 (2500 kg/m3)
+  youngs_modulus_Pa:
+    value: 2.5e8
+    unit: Pa
+    source: assumed
+    note: Table 2 missing; G = 1e8 Pa (with nu = 0.25), the softened modulus usual in EDEM studies
+  poisson_ratio:
+    value: 0.25
+    unit: "-"
+    source: assumed
+    note: Table 2 missing; typical for glass and for EDEM defaults
+
+plate:
+  youngs_modulus_Pa:
+    value: 2.5e8
+    unit: Pa
+    source: assumed
+    note: Table 2 missing; the plates are given the particle's stiffness
+  poisson_ratio:
+    value: 0.25
+    unit: "-"
+    source: assumed
+    note: Table 2 missing
+
+jkr:
+  surface_energy_J_m2: 0.05          # gamma per surface (work of adhesion 2 gamma)
+  plate_surface_energy_J_m2: null    # null: plate contact plate_strength_factor times stronger
+  breakoff: edem                     # edem | force-minimum | turning-point
+
+linear:
+  energy_density_J_m3: 2.0e5         # k of eq (9)
+  plate_energy_density_J_m3: null
+
+dmt:
+  surface_energy_J_m2: 0.05
+  plate_surface_energy_J_m2: null
+
+simulation:
+  law: jkr                    # jkr | linear | dmt | hertz
+  protocol: pulloff           # pulloff | seed | kinematic
+  dt_fraction: 0.2            # of the Rayleigh time step, eq (11)
+  dt_s: null                  # explicit time step [s]; overrides dt_fraction
+  plate_strength_factor: 2.0
+  preload_kind: overlap_ratio # overlap_ratio | overlap_m | force_N
+  preload_value: 3.0
+  hold_time_ratio: 0.0        # [Rayleigh steps]
+  speed_ratio: 1.0e-3         # [characteristic overlaps per Rayleigh step]
+  gap_margin_ratio: 2.0       # [characteristic overlaps]
+  gravity_m_s2: 9.81
+  gravity: auto               # auto | on | off
+  log_stride: 10
+  max_steps: 2000000

@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# cohesive-dem-calibration: one entry point for set-up, the study and the tests.
+#
+#   ./run_all.sh                    run the whole study on the default parameters
+#   ./run_all.sh --profile quick    the CI-sized study
+#   ./run_all.sh test [PYTEST ARGS] run the test suite
+#   ./run_all.sh setup              only install what is missing
+#
+# Every command first installs what is missing (Debian 12: YADE and the Python packages from
+# Debian's archive, so that YADE's own interpreter /usr/bin/python3 sees them too).
+# Environment: PYTHON (default /usr/bin/python3), RESULTS_DIR (default ./results).
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+cd "$ROOT"
+PYTHON="${PYTHON:-/usr/bin/python3}"
+export PYTHONPATH="$ROOT${PYTHONPATH:+:$PYTHONPATH}"
+export MPLBACKEND=Agg
+
+DEBIAN_PACKAGES=(yade python3-numpy python3-yaml python3-pandas python3-matplotlib python3-pytest)
+
+missing_packages() {
+    local missing=()
+    command -v yade >/dev/null 2>&1 || missing+=(yade)
+    [ -x "$PYTHON" ] || missing+=(python3)
+    local mod pkg
+    for pair in numpy:python3-numpy yaml:python3-yaml pandas:python3-pandas \
+                matplotlib:python3-matplotlib pytest:python3-pytest; do
+        mod=${pair%%:*}; pkg=${pair##*:}
+        if [ -x "$PYTHON" ] && ! "$PYTHON" -c "import $mod" >/dev/null 2>&1; then
+            missing+=("$pkg")
+        fi
+    done
+    echo "${missing[@]:-}"
+}
+
+setup() {
+    local missing
+    missing="$(missing_packages)"
+    [ -z "$missing" ] && return 0
+    if [ "$(id -u)" -ne 0 ]; then
+        echo "Error: missing packages: $missing" >&2
+        echo "Install them as root, then run this again:" >&2
+        echo "  sudo apt-get update && sudo apt-get install -y ${DEBIAN_PACKAGES[*]}" >&2
+        exit 1
+    fi
+    echo "Installing: ${DEBIAN_PACKAGES[*]} (missing: $missing)"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -q
+    apt-get install -y -q --no-install-recommends "${DEBIAN_PACKAGES[@]}"
+    missing="$(missing_packages)"
+    if [ -n "$missing" ]; then
+        echo "Error: still missing after apt-get install: $missing" >&2
+        exit 1
+    fi
+}
+
+run_tests() {
+    # pytest exits 5 when it collected no test: that is a failure here too.
+    "$PYTHON" -m pytest -ra "$@" tests
+}
+
+run_study() {
+    "$PYTHON" -m analysis study "$@"
+}
+
+case "${1:-}" in
+    setup) setup ;;
+    test) shift; setup; run_tests "$@" ;;
+    -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//' ;;
+    *) setup; run_study "$@" ;;
+esac
