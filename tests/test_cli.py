@@ -1,0 +1,107 @@
+"""The analysis CLI: text and JSON output, and clean errors with exit status 2."""
+import io
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+
+from analysis import cli, params, references
+
+ROOT = params.ROOT
+
+
+def run(*argv):
+    out = io.StringIO()
+    code = cli.main(list(argv), out=out)
+    return code, out.getvalue()
+
+
+def test_reference_jkr_prints_fc_beside_eq8():
+    code, text = run("reference", "--law", "jkr")
+    assert code == 0
+    p = params.load()
+    Rs = references.contact_setup(p)["sphere_effective_radius_m"]
+    Fc = 3 * math.pi * p["jkr.surface_energy_J_m2"] * Rs
+    assert "F_c = 3 pi gamma R*" in text and ("%.6g" % Fc) in text, "expected F_c = %.6g N in:\n%s" % (Fc, text)
+    assert "eq (8)" in text and ("%.6g" % (Fc / 2)) in text, "expected eq (8) value %.6g N" % (Fc / 2)
+
+
+def test_reference_json_for_every_law():
+    for law in params.LAWS:
+        code, text = run("reference", "--law", law, "--json")
+        assert code == 0
+        data = json.loads(text)
+        assert data["law"] == law
+        assert data["reference"]["reference_force_N"] >= 0.0
+
+
+def test_targets_reproduce_table1_to_three_figures():
+    code, text = run("targets", "--json")
+    assert code == 0
+    rows = {r["target"]: r for r in json.loads(text)["targets"]}
+    assert float("%.3g" % rows["F_vdW1_N"]["force_N"]) == 1.07e-6, rows["F_vdW1_N"]["force_N"]
+    assert float("%.3g" % rows["F_vdW2_N"]["force_N"]) == 6.77e-6, rows["F_vdW2_N"]["force_N"]
+
+
+@pytest.mark.parametrize("law", ["jkr", "linear", "dmt"])
+@pytest.mark.parametrize("target", ["F_vdW1", "F_vdW2", "3e-6"])
+def test_invert_round_trips_through_the_forward_reference(law, target):
+    code, text = run("invert", "--law", law, "--force", target, "--json")
+    assert code == 0
+    data = json.loads(text)
+    assert data["reference_force_check_N"] == pytest.approx(data["target_force_N"], rel=1e-12), data
+
+
+def test_invert_preload_limited_linear():
+    code, text = run("invert", "--law", "linear", "--force", "F_vdW1", "--max-overlap", "1e-10", "--json")
+    assert code == 0
+    data = json.loads(text)
+    assert data["reference_force_check_N"] == pytest.approx(data["target_force_N"], rel=1e-12)
+    assert data["sensitivity_dlnF_dlnparam"] is None
+
+
+def test_rayleigh_matches_eq11():
+    code, text = run("rayleigh", "--json", "--fraction", "0.02")
+    data = json.loads(text)
+    expected = math.pi * 50e-6 * math.sqrt(2500 / 1e8) / (0.1631 * 0.25 + 0.8766)
+    assert data["dt_rayleigh_s"] == pytest.approx(expected, rel=1e-12)
+    assert data["dt_s"]["0.02"] == pytest.approx(0.02 * expected, rel=1e-12)
+
+
+@pytest.mark.parametrize("argv, fragment", [
+    (["reference", "--set", "particle.radius_m=-1"], "particle.radius_m = -1.0: must be > 0"),
+    (["reference", "--set", "particle.nope=1"], "particle.nope = 1: unknown key"),
+    (["invert", "--force", "-3"], "--force '-3': must be a positive force"),
+    (["invert", "--force", "lots"], "--force 'lots'"),
+    (["invert", "--law", "linear", "--max-overlap", "0"], "--max-overlap 0.0: must be > 0"),
+    (["reference", "--params", "/nonexistent.yaml"], "no such parameter file"),
+    (["reference", "--params", "params/default.yaml", "--profile", "quick"], "not both"),
+])
+def test_bad_input_gives_one_error_line_and_exit_2(argv, fragment, capsys):
+    code, _ = run(*argv)
+    err = capsys.readouterr().err
+    assert code == 2, "expected exit 2, got %r" % code
+    assert err.startswith("Error: ") and fragment in err, "expected %r in %r" % (fragment, err)
+    assert "Traceback" not in err
+
+
+def test_module_entry_point_and_debug_traceback():
+    env_cmd = [sys.executable, "-m", "analysis"]
+    ok = subprocess.run(env_cmd + ["reference", "--law", "linear"], cwd=ROOT, capture_output=True, text=True)
+    assert ok.returncode == 0 and "F_min" in ok.stdout, ok.stderr
+    bad = subprocess.run(env_cmd + ["--debug", "reference", "--set", "particle.radius_m=0"], cwd=ROOT,
+                         capture_output=True, text=True)
+    assert bad.returncode != 0 and "Traceback" in bad.stderr
+    usage = subprocess.run(env_cmd + ["frobnicate"], cwd=ROOT, capture_output=True, text=True)
+    assert usage.returncode == 2 and "invalid choice" in usage.stderr
+
+
+def test_schema_and_validate_list_every_key():
+    code, text = run("schema")
+    assert code == 0
+    for key in params.SCHEMA:
+        assert key in text
+    code, text = run("validate", params.DEFAULT_PARAMS)
+    assert code == 0 and "valid" in text

@@ -1,0 +1,523 @@
+"""Tests of analysis.jkr against independent numerics of eqs (4), (5) (Lupo et al. 2019).
+
+Every closed form of the module is compared with a value found here numerically from the
+parametric curve F(a), delta(a) as printed in the paper: dense sampling + golden-section
+minimisation, and bisection (written below, run to floating-point resolution) on the curve or
+on its derivative, which is derived here by hand.  No test re-types a closed form of the module.
+
+Parameter grid: gamma 1e-4 .. 500 J/m2, R* 1e-6 .. 1e-3 m, E* 1e6 .. 1e11 Pa.
+Tolerances are stated at each assertion; they are a few orders of magnitude above the
+floating-point error of the respective numerical route.
+"""
+import functools
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from analysis.jkr import BREAKOFF_CONVENTIONS, DEFAULT_BREAKOFF, JKRContact, JKRCurve
+
+GAMMAS = [1e-4, 2.87e-2, 1.0, 500.0]          # J/m2
+RADII = [1e-6, 25e-6, 1e-4, 1e-3]             # m (R*)
+MODULI = [1e6, 4e8 / 3, 5e9, 1e11]            # Pa (E*)
+GRID = list(itertools.product(GAMMAS, RADII, MODULI))
+# The extremes (plus the physics.md example) for the time-stepping sweeps, which are costlier.
+SWEEP_GRID = list(itertools.product([1e-4, 500.0], [1e-6, 1e-3], [1e6, 1e11])) + [(0.05, 25e-6, 4e8 / 3)]
+
+
+# --------------------------------------------------------------------------------------------
+# Independent numerics
+# --------------------------------------------------------------------------------------------
+def F_eq4(a, g, E, R):
+    """Eq (4) as printed: F(a) = 4 E* a^3 / (3 R*) - 4 sqrt(pi gamma E*) a^(3/2)."""
+    return 4.0 * E * a ** 3 / (3.0 * R) - 4.0 * np.sqrt(np.pi * g * E) * a ** 1.5
+
+
+def d_eq5(a, g, E, R):
+    """Eq (5) as printed: delta(a) = a^2 / R* - sqrt(4 pi gamma a / E*)."""
+    return a ** 2 / R - np.sqrt(4.0 * np.pi * g * a / E)
+
+
+def dF_da(a, g, E, R):
+    """d/da of eq (4), by hand: 4 E* a^2 / R* - 6 sqrt(pi gamma E*) a^(1/2)."""
+    return 4.0 * E * a * a / R - 6.0 * math.sqrt(math.pi * g * E) * math.sqrt(a)
+
+
+def dd_da(a, g, E, R):
+    """d/da of eq (5), by hand: 2 a / R* - sqrt(pi gamma / (E* a))."""
+    return 2.0 * a / R - math.sqrt(math.pi * g / (E * a))
+
+
+def bisect(f, lo, hi):
+    """Root of f in [lo, hi] (sign change required), bisected until the bracket is one ulp."""
+    flo, fhi = f(lo), f(hi)
+    assert flo * fhi <= 0.0, "no sign change in [%r, %r]: f = %r, %r" % (lo, hi, flo, fhi)
+    if flo == 0.0:
+        return lo
+    if fhi == 0.0:
+        return hi
+    while True:
+        mid = 0.5 * (lo + hi)
+        if mid <= lo or mid >= hi:
+            return mid
+        fm = f(mid)
+        if fm == 0.0:
+            return mid
+        if (fm < 0.0) == (flo < 0.0):
+            lo, flo = mid, fm
+        else:
+            hi = mid
+
+
+def golden_min(f, lo, hi, iters=120):
+    """Golden-section minimisation of a unimodal f on [lo, hi]: (x_min, f(x_min))."""
+    r = (math.sqrt(5.0) - 1.0) / 2.0
+    x1, x2 = hi - r * (hi - lo), lo + r * (hi - lo)
+    f1, f2 = f(x1), f(x2)
+    for _ in range(iters):
+        if f1 < f2:
+            hi, x2, f2 = x2, x1, f1
+            x1 = hi - r * (hi - lo)
+            f1 = f(x1)
+        else:
+            lo, x1, f1 = x1, x2, f2
+            x2 = lo + r * (hi - lo)
+            f2 = f(x2)
+    return (x1, f1) if f1 < f2 else (x2, f2)
+
+
+class Numerics:
+    """Characteristic points of the JKR curve found numerically from eqs (4), (5)."""
+
+    def __init__(self, g, E, R):
+        self.g, self.E, self.R = g, E, R
+        F = lambda a: float(F_eq4(a, g, E, R))
+        D = lambda a: float(d_eq5(a, g, E, R))
+        self.F, self.D = F, D
+        # Bracket the interesting range without any closed form: double a until both the
+        # force and the overlap have become positive (both are negative for small a).
+        a_hi = 1e-30
+        while F(a_hi) <= 0.0 or D(a_hi) <= 0.0:
+            a_hi *= 2.0
+        self.a_hi = a_hi
+        a = np.linspace(0.0, a_hi, 20001)
+
+        # Force minimum: dense sampling, then golden section (value) and bisection of the
+        # hand-derived derivative (location).
+        Fs = F_eq4(a, g, E, R)
+        i = int(np.argmin(Fs))
+        assert 0 < i < len(a) - 1
+        self.a_F_golden, Fmin = golden_min(F, a[i - 1], a[i + 1])
+        self.F_c = -Fmin
+        self.F_c_sampled = -float(Fs[i])
+        self.a_F = bisect(lambda x: dF_da(x, g, E, R), a[i - 1], a[i + 1])
+        self.delta_F = D(self.a_F)
+
+        # Turning point of delta(a): same two routes.
+        Ds = d_eq5(a, g, E, R)
+        j = int(np.argmin(Ds))
+        assert 0 < j < len(a) - 1
+        self.a_t_golden, self.delta_min = golden_min(D, a[j - 1], a[j + 1])
+        self.delta_min_sampled = float(Ds[j])
+        self.a_t = bisect(lambda x: dd_da(x, g, E, R), a[j - 1], a[j + 1])
+        self.F_t = F(self.a_t)
+
+        # Zero overlap on the stable branch.
+        self.a_0 = bisect(D, self.a_t, a_hi)
+        self.F_0 = F(self.a_0)
+
+        # EDEM cut-off: the radius on the unstable branch (a < a_F) where F = eq (8)'s value.
+        self.F_eq8 = 1.5 * math.pi * g * R
+        self.a_c = bisect(lambda x: F(x) + self.F_eq8, 0.0, self.a_F)
+        self.delta_c = D(self.a_c)
+        self.a_c_stable = self.a_stable(self.delta_c)
+        self.F_before_edem = F(self.a_c_stable)
+
+    def a_stable(self, delta):
+        """Contact radius on the stable branch (a >= a_t) for overlap delta, by bisection."""
+        hi = self.a_hi
+        while self.D(hi) <= delta:
+            hi *= 2.0
+        return bisect(lambda x: self.D(x) - delta, self.a_t, hi)
+
+    def F_stable(self, delta):
+        return self.F(self.a_stable(delta))
+
+    def breakoff_overlap(self, breakoff):
+        return {"edem": self.delta_c, "force-minimum": self.delta_F,
+                "turning-point": self.delta_min}[breakoff]
+
+    def force_before_breakoff(self, breakoff):
+        return {"edem": self.F_before_edem, "force-minimum": -self.F_c,
+                "turning-point": self.F_t}[breakoff]
+
+
+@functools.lru_cache(maxsize=None)
+def numerics(g, E, R):
+    return Numerics(g, E, R)
+
+
+def approx_msg(name, expected, got):
+    return "%s: expected %r, got %r (rel diff %.3g)" % (
+        name, expected, got, abs(got - expected) / abs(expected) if expected else abs(got))
+
+
+# --------------------------------------------------------------------------------------------
+# Sanity of the independent numerics themselves (against numbers stated in physics.md)
+# --------------------------------------------------------------------------------------------
+def test_numerics_reproduce_physics_md_example():
+    # physics.md: E* = 1.333e8 Pa, R* = 25 um, gamma = 0.05 J/m2:
+    # F_c = 1.178e-5 N, delta_F = -1.867e-8 m, delta_min = -3.883e-8 m (4 s.f.).
+    n = numerics(0.05, 4e8 / 3, 25e-6)
+    assert n.F_c == pytest.approx(1.178e-5, abs=0.0005e-5), approx_msg("F_c", 1.178e-5, n.F_c)
+    assert n.delta_F == pytest.approx(-1.867e-8, abs=0.0005e-8), approx_msg("delta_F", -1.867e-8, n.delta_F)
+    assert n.delta_min == pytest.approx(-3.883e-8, abs=0.0005e-8), approx_msg("delta_min", -3.883e-8, n.delta_min)
+    # The sampled and refined minima agree (the grid is fine enough to locate them).
+    assert n.F_c_sampled == pytest.approx(n.F_c, rel=1e-6)
+    assert n.delta_min_sampled == pytest.approx(n.delta_min, rel=1e-6)
+    # Golden-section argmin and derivative root agree to ~sqrt(machine eps).
+    assert n.a_F_golden == pytest.approx(n.a_F, rel=1e-6)
+    assert n.a_t_golden == pytest.approx(n.a_t, rel=1e-6)
+
+
+def test_pulloff_independent_of_modulus_and_physics_md_numbers():
+    # physics.md: gamma = 170 J/m2 gives 0.040 N with R* = 25 um, 0.050 N with R* = 31.25 um.
+    Fs = [numerics(170.0, E, 25e-6).F_c for E in (1e6, 1e11)]
+    assert Fs[0] == pytest.approx(Fs[1], rel=1e-12), "F_c depends on E*: %r vs %r" % tuple(Fs)
+    assert Fs[0] == pytest.approx(0.040, abs=0.0005)
+    assert numerics(170.0, 1e8, 31.25e-6).F_c == pytest.approx(0.050, abs=0.0005)
+
+
+# --------------------------------------------------------------------------------------------
+# Closed forms vs numerics over the whole grid
+# --------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("g,R,E", GRID)
+def test_eqs_4_5_as_printed(g, R, E):
+    c = JKRCurve(g, E, R)
+    n = numerics(g, E, R)
+    a = np.linspace(0.0, n.a_hi, 7)
+    np.testing.assert_allclose(c.force_of_radius(a), F_eq4(a, g, E, R), rtol=1e-13, atol=1e-13 * n.F_c)
+    np.testing.assert_allclose(c.overlap_of_radius(a), d_eq5(a, g, E, R), rtol=1e-13,
+                               atol=1e-13 * abs(n.delta_min))
+
+
+@pytest.mark.parametrize("g,R,E", GRID)
+def test_force_minimum(g, R, E):
+    c = JKRCurve(g, E, R)
+    n = numerics(g, E, R)
+    # F_c = 3 pi gamma R*: golden-section minimum of eq (4); its error is O(eps): rel 1e-12.
+    assert c.pulloff_force == pytest.approx(n.F_c, rel=1e-12), approx_msg("F_c", n.F_c, c.pulloff_force)
+    # a_F: root of the hand-derived dF/da by bisection: rel 1e-12.
+    assert c.radius_at_force_minimum == pytest.approx(n.a_F, rel=1e-12), \
+        approx_msg("a_F", n.a_F, c.radius_at_force_minimum)
+    # delta_F = delta(a_F) from eq (5); eq (5) loses ~1 digit to cancellation there: rel 1e-11.
+    assert c.overlap_at_force_minimum == pytest.approx(n.delta_F, rel=1e-11), \
+        approx_msg("delta_F", n.delta_F, c.overlap_at_force_minimum)
+    assert c.overlap_at_force_minimum < 0.0
+    # The stable-branch solve at delta_F gives the force minimum: rel 1e-11.
+    assert c.force_of_overlap(n.delta_F) == pytest.approx(-n.F_c, rel=1e-11)
+
+
+@pytest.mark.parametrize("g,R,E", GRID)
+def test_zero_overlap_point(g, R, E):
+    c = JKRCurve(g, E, R)
+    n = numerics(g, E, R)
+    # a_0: bisection of eq (5) = 0 on the stable branch: rel 1e-12.
+    assert c.snap_in_radius == pytest.approx(n.a_0, rel=1e-12), approx_msg("a_0", n.a_0, c.snap_in_radius)
+    # F(a_0) = -(8/9) F_c, both sides numerical: rel 1e-11.
+    assert n.F_0 / n.F_c == pytest.approx(-8.0 / 9.0, rel=1e-11), approx_msg("F(0)/F_c", -8 / 9, n.F_0 / n.F_c)
+    assert c.snap_in_force == pytest.approx(n.F_0, rel=1e-11), approx_msg("F(delta=0)", n.F_0, c.snap_in_force)
+    assert c.force_of_overlap(0.0) == pytest.approx(n.F_0, rel=1e-11)
+    assert c.radius_of_overlap(0.0) == pytest.approx(n.a_0, rel=1e-12)
+
+
+@pytest.mark.parametrize("g,R,E", GRID)
+def test_turning_point(g, R, E):
+    c = JKRCurve(g, E, R)
+    n = numerics(g, E, R)
+    # a_t: bisection of the hand-derived d delta/da: rel 1e-12.
+    assert c.turning_point_radius == pytest.approx(n.a_t, rel=1e-12), \
+        approx_msg("a_t", n.a_t, c.turning_point_radius)
+    # delta_min: golden-section minimum of eq (5): rel 1e-12.
+    assert c.turning_point_overlap == pytest.approx(n.delta_min, rel=1e-12), \
+        approx_msg("delta_min", n.delta_min, c.turning_point_overlap)
+    # F at the turning point = -(5/9) F_c: rel 1e-11.
+    assert n.F_t / n.F_c == pytest.approx(-5.0 / 9.0, rel=1e-11), approx_msg("F_t/F_c", -5 / 9, n.F_t / n.F_c)
+    assert c.turning_point_force == pytest.approx(n.F_t, rel=1e-11), approx_msg("F_t", n.F_t, c.turning_point_force)
+    # The stable solve at (exactly, and rounding-wise slightly below) delta_min is the turning point.
+    assert c.force_of_overlap(c.turning_point_overlap) == pytest.approx(n.F_t, rel=1e-11)
+    assert c.radius_of_overlap(c.turning_point_overlap) == pytest.approx(n.a_t, rel=1e-12)
+
+
+@pytest.mark.parametrize("g,R,E", GRID)
+def test_edem_cutoff(g, R, E):
+    c = JKRCurve(g, E, R)
+    n = numerics(g, E, R)
+    # a_c: bisection of F(a) = -1.5 pi gamma R* on the unstable branch (0, a_F): rel 1e-12.
+    assert c.edem_cutoff_radius == pytest.approx(n.a_c, rel=1e-12), approx_msg("a_c", n.a_c, c.edem_cutoff_radius)
+    # F(a_c) from eq (4) with the module's a_c equals eq (8)'s value (magnitude): rel 1e-11.
+    F_ac = float(F_eq4(c.edem_cutoff_radius, g, E, R))
+    assert F_ac == pytest.approx(-c.eq8_pullout_force, rel=1e-11), approx_msg("F(a_c)", -c.eq8_pullout_force, F_ac)
+    assert c.eq8_pullout_force == pytest.approx(0.5 * n.F_c, rel=1e-12)
+    # delta_c = delta(a_c): rel 1e-11.
+    assert c.edem_cutoff_overlap == pytest.approx(n.delta_c, rel=1e-11), \
+        approx_msg("delta_c", n.delta_c, c.edem_cutoff_overlap)
+    # a_c lies on the unstable branch and delta_c just above delta_min, below delta_F.
+    assert c.edem_cutoff_radius < n.a_t
+    assert n.delta_min < c.edem_cutoff_overlap < n.delta_F < 0.0
+    assert (c.edem_cutoff_overlap - n.delta_min) / abs(n.delta_min) < 0.01
+
+
+@pytest.mark.parametrize("breakoff", BREAKOFF_CONVENTIONS)
+@pytest.mark.parametrize("g,R,E", GRID)
+def test_breakoff_overlap_and_force(g, R, E, breakoff):
+    c = JKRCurve(g, E, R)
+    n = numerics(g, E, R)
+    exp_d = n.breakoff_overlap(breakoff)
+    got_d = c.breakoff_overlap(breakoff)
+    assert got_d == pytest.approx(exp_d, rel=1e-11), approx_msg("break-off overlap (%s)" % breakoff, exp_d, got_d)
+    exp_F = n.force_before_breakoff(breakoff)
+    got_F = c.force_before_breakoff(breakoff)
+    # Numerical route: stable-branch bisection of eq (5) at the break-off overlap, then eq (4).
+    assert got_F == pytest.approx(exp_F, rel=1e-10), approx_msg("force before break-off (%s)" % breakoff, exp_F, got_F)
+    pts = c.points(breakoff)
+    assert pts["breakoff"] == breakoff
+    assert pts["breakoff_overlap_m"] == got_d and pts["force_before_breakoff_N"] == got_F
+
+
+def test_edem_breakoff_force_fraction():
+    # physics.md: the EDEM cut-off breaks on the stable branch at about -0.61 F_c.
+    n = numerics(0.05, 4e8 / 3, 25e-6)
+    assert n.F_before_edem / n.F_c == pytest.approx(-0.6107, abs=5e-5)
+    c = JKRCurve(0.05, 4e8 / 3, 25e-6)
+    assert c.force_before_breakoff() == pytest.approx(n.F_before_edem, rel=1e-10)
+    assert DEFAULT_BREAKOFF == "edem"
+
+
+# --------------------------------------------------------------------------------------------
+# Stable branch: a(delta), delta(a), warm starts, vectorised
+# --------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("g,R,E", GRID)
+def test_round_trip_delta_a_delta(g, R, E):
+    c = JKRCurve(g, E, R)
+    n = numerics(g, E, R)
+    scale = abs(n.delta_min)
+    deltas = np.concatenate([n.delta_min + scale * np.logspace(-14, 0, 15),
+                             np.linspace(n.delta_min, 0.0, 11), np.linspace(0.0, 200 * scale, 21)])
+    for d in deltas:
+        a = c.radius_of_overlap(float(d))
+        assert a >= n.a_t * (1 - 1e-13), "a(delta) = %r left the stable branch (a_t = %r)" % (a, n.a_t)
+        back = float(d_eq5(a, g, E, R))
+        # delta(a(delta)) = delta; absolute part covers the cancellation of eq (5) near delta = 0
+        # (terms up to ~ 250 |delta_min| at the top of the range): rel 1e-12, abs 1e-12 |delta_min|.
+        assert back == pytest.approx(float(d), rel=1e-12, abs=1e-12 * scale), approx_msg("delta(a(delta))", d, back)
+
+
+@pytest.mark.parametrize("g,R,E", GRID)
+def test_round_trip_a_delta_a(g, R, E):
+    c = JKRCurve(g, E, R)
+    n = numerics(g, E, R)
+    # Away from the turning point (u = sqrt(a/a_t) >= 1.01): a(delta(a)) = a, rel 1e-10.
+    for u in np.concatenate([np.linspace(1.01, 1.2, 8), np.linspace(1.2, 6.0, 13)]):
+        a = n.a_t * u * u
+        back = c.radius_of_overlap(float(d_eq5(a, g, E, R)))
+        assert back == pytest.approx(a, rel=1e-10), approx_msg("a(delta(a)) at u=%.3f" % u, a, back)
+    # Closer to the turning point a(delta) is ill-conditioned (d delta/da = 0 at u = 1): with
+    # s = u - 1 the overlap changes by ~6 s^2 delta_s, so an O(eps |delta_min|) error of delta
+    # moves a by ~ eps / s.  Tolerance rel 1e-13 / s.
+    for s in np.logspace(-6, -2, 5):
+        a = n.a_t * (1 + s) ** 2
+        back = c.radius_of_overlap(float(d_eq5(a, g, E, R)))
+        assert back == pytest.approx(a, rel=1e-13 / s), approx_msg("a(delta(a)) at s=%.1e" % s, a, back)
+
+
+@pytest.mark.parametrize("g,R,E", GRID[::5])
+def test_force_of_overlap_vs_bisection(g, R, E):
+    c = JKRCurve(g, E, R)
+    n = numerics(g, E, R)
+    for d in np.linspace(n.delta_min * (1 - 1e-3), 50 * abs(n.delta_min), 17):
+        exp = n.F_stable(float(d))
+        got = c.force_of_overlap(float(d))
+        assert got == pytest.approx(exp, rel=1e-10, abs=1e-12 * n.F_c), approx_msg("F(delta=%r)" % d, exp, got)
+
+
+@pytest.mark.parametrize("g,R,E", GRID[::3])
+def test_warm_start_matches_cold(g, R, E):
+    c = JKRCurve(g, E, R)
+    n = numerics(g, E, R)
+    scale = abs(n.delta_min)
+    deltas = [n.delta_min, n.delta_min * (1 - 1e-9), n.delta_F, 0.0, 3 * scale, 1000 * scale]
+    guesses = [0.5, 1.0, 1.0 + 1e-12, 1.5, 3.0, 100.0, math.inf, math.nan]
+    for d in deltas:
+        cold = c.stable_u(d)
+        assert cold >= 1.0
+        for ug in guesses + [cold * (1 - 1e-3), cold * (1 + 1e-3)]:
+            warm = c.stable_u(d, ug)
+            # Same root from any start: rel 1e-14 on u.
+            assert warm == pytest.approx(cold, rel=1e-14), \
+                "delta=%r, guess %r: warm %r vs cold %r" % (d, ug, warm, cold)
+        a_cold = c.radius_of_overlap(d)
+        assert c.radius_of_overlap(d, a_guess=a_cold * 1.3) == pytest.approx(a_cold, rel=1e-13)
+
+
+@pytest.mark.parametrize("g,R,E", GRID[::3])
+def test_vectorised_force_matches_scalar(g, R, E):
+    c = JKRCurve(g, E, R)
+    n = numerics(g, E, R)
+    scale = abs(n.delta_min)
+    d = np.concatenate([n.delta_min + scale * np.logspace(-12, 0, 7), np.linspace(n.delta_min, 500 * scale, 60)])
+    vec = c.force_of_overlap_array(d)
+    scal = np.array([c.force_of_overlap(float(x)) for x in d])
+    np.testing.assert_allclose(vec, scal, rtol=1e-13, atol=1e-14 * n.F_c)
+    # Below the turning point: NaN in the array form, ValueError in the scalar form.
+    below = np.array([n.delta_min * 1.01, n.delta_min * 10])
+    assert np.all(np.isnan(c.force_of_overlap_array(below)))
+    with pytest.raises(ValueError):
+        c.force_of_overlap(float(below[0]))
+    # Shapes are kept.
+    assert c.force_of_overlap_array(d.reshape(-1, 1)).shape == (len(d), 1)
+
+
+def test_invalid_inputs():
+    for bad in [(0.0, 1e8, 1e-5), (-1.0, 1e8, 1e-5), (math.nan, 1e8, 1e-5), (0.05, 0.0, 1e-5), (0.05, 1e8, -1e-5)]:
+        with pytest.raises(ValueError):
+            JKRCurve(*bad)
+    c = JKRCurve(0.05, 1e8, 25e-6)
+    with pytest.raises(ValueError):
+        c.breakoff_overlap("lammps")
+    with pytest.raises(ValueError):
+        c.force_before_breakoff("nope")
+    with pytest.raises(ValueError):
+        JKRContact(0.05, 1e8, 25e-6, breakoff="nope")
+    with pytest.raises(ValueError):
+        c.stable_u(2 * c.turning_point_overlap)
+
+
+# --------------------------------------------------------------------------------------------
+# JKRContact: the hysteretic per-step law
+# --------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("breakoff", BREAKOFF_CONVENTIONS)
+@pytest.mark.parametrize("g,R,E", SWEEP_GRID)
+def test_contact_hysteresis(g, R, E, breakoff):
+    n = numerics(g, E, R)
+    c = JKRContact(g, E, R, breakoff)
+    scale = abs(n.delta_min)
+    d_break = n.breakoff_overlap(breakoff)
+    assert c.delta_break == pytest.approx(d_break, rel=1e-11), approx_msg("delta_break", d_break, c.delta_break)
+
+    # Approach from far: no force for delta < 0.
+    for d in np.linspace(-5 * scale, -1e-9 * scale, 40):
+        assert c.force(float(d)) == 0.0, "force on approach at delta=%r" % d
+        assert not c.in_contact and c.contact_radius == 0.0
+
+    # Jump onto the curve at delta = 0: F = -(8/9) F_c at a_0.
+    F0 = c.force(0.0)
+    assert F0 == pytest.approx(-8.0 / 9.0 * n.F_c, rel=1e-11), approx_msg("snap-in force", -8 / 9 * n.F_c, F0)
+    assert c.in_contact and c.contact_radius == pytest.approx(n.a_0, rel=1e-12)
+
+    # Loading, then unloading into negative overlap: on the stable branch (bisection values).
+    load = np.linspace(0.0, 4 * scale, 15)
+    unload = np.linspace(4 * scale, d_break + 1e-3 * abs(d_break), 40)
+    for d in np.concatenate([load, unload]):
+        got = c.force(float(d))
+        exp = n.F_stable(float(d))
+        assert got == pytest.approx(exp, rel=1e-10, abs=1e-12 * n.F_c), approx_msg("F(delta=%r)" % d, exp, got)
+        assert c.in_contact
+
+    # Just above the break-off overlap: still in contact, force = force before break-off.
+    # (Turning point: F moves like sqrt(delta - delta_min), so 1e-12 relative in delta is
+    # ~2e-6 relative in F there: tolerance 1e-5; elsewhere 1e-8.)
+    F_last = c.force(d_break * (1 - 1e-12))
+    tol = 1e-5 if breakoff == "turning-point" else 1e-8
+    exp = n.force_before_breakoff(breakoff)
+    assert c.in_contact
+    assert F_last == pytest.approx(exp, rel=tol), approx_msg("force before break-off (%s)" % breakoff, exp, F_last)
+
+    # Just below: the contact is lost, force 0; it stays lost in negative overlap, also when
+    # the overlap grows back towards 0 through the range where it used to be in contact.
+    assert c.force(d_break * (1 + 1e-9)) == 0.0
+    assert not c.in_contact
+    for d in np.concatenate([np.linspace(d_break * 1.01, 3 * d_break, 5),
+                             np.linspace(3 * d_break, -1e-12 * scale, 20)]):
+        assert c.force(float(d)) == 0.0, "re-contact at negative overlap %r" % d
+        assert not c.in_contact
+
+    # Re-contact only at delta >= 0, onto the curve again.
+    F0b = c.force(0.0)
+    assert c.in_contact
+    assert F0b == pytest.approx(-8.0 / 9.0 * n.F_c, rel=1e-11), approx_msg("second snap-in", -8 / 9 * n.F_c, F0b)
+
+
+def curvature_at_force_minimum(n):
+    """d^2F/d delta^2 at the force minimum, by central differences of eqs (4), (5) in a.
+
+    At dF/da = 0 the chain rule leaves F'' = F_aa / delta_a^2.
+    """
+    a, h = n.a_F, 1e-4 * n.a_F
+    F_aa = (n.F(a + h) - 2 * n.F(a) + n.F(a - h)) / h ** 2
+    d_a = (n.D(a + h) - n.D(a - h)) / (2 * h)
+    return F_aa / d_a ** 2
+
+
+def sweep_peak(c, deltas):
+    return -min(c.force(float(d)) for d in deltas)
+
+
+@pytest.mark.parametrize("breakoff", BREAKOFF_CONVENTIONS)
+@pytest.mark.parametrize("g,R,E", SWEEP_GRID)
+def test_fine_sweep_peak_equals_pulloff(g, R, E, breakoff):
+    """A fine loading-unloading sweep of JKRContact peaks at 3 pi gamma R* within 1e-6.
+
+    Near the force minimum F ~ -F_c + F''/2 (delta - delta_F)^2.  A sweep with step h has a
+    sample within h of delta_F (within h/2 unless the break-off falls inside the last step),
+    so the peak is short by at most F'' h^2 / 2.  Choosing h = (1/2) sqrt(2e-6 F_c / F'')
+    bounds the shortfall at 2.5e-7 F_c.  (It is ~2e-3 |delta_min|: ~3000 steps per sweep.)
+    """
+    n = numerics(g, E, R)
+    Fpp = curvature_at_force_minimum(n)
+    assert Fpp > 0
+    h = 0.5 * math.sqrt(2e-6 * n.F_c / Fpp)
+    scale = abs(n.delta_min)
+    # Not aligned with delta_F: start at an "odd" offset.
+    loading = np.arange(-2 * scale, 2 * scale, h) + 0.3737 * h
+    unloading = np.arange(2 * scale, -2 * scale, -h) - 0.1234 * h
+    c = JKRContact(g, E, R, breakoff)
+    peak = sweep_peak(c, np.concatenate([loading, unloading]))
+    F_c = 3 * math.pi * g * R
+    assert peak == pytest.approx(F_c, rel=1e-6), approx_msg("sweep peak (%s)" % breakoff, F_c, peak)
+    assert peak <= F_c * (1 + 1e-12), "peak %r exceeds F_c %r" % (peak, F_c)
+    assert not c.in_contact  # it broke off on the way down
+
+
+def test_coarse_sweep_misses_peak_by_quadratic_amount():
+    """Shows the step criterion above is needed: a coarse sweep whose nearest sample sits at a
+    known distance from delta_F falls short by ~F'' dist^2 / 2 (10 % tolerance: cubic terms)."""
+    g, E, R = 0.05, 4e8 / 3, 25e-6
+    n = numerics(g, E, R)
+    Fpp = curvature_at_force_minimum(n)
+    dist = 0.05 * abs(n.delta_min)
+    c = JKRContact(g, E, R, "edem")
+    deltas = [0.0, 0.5 * abs(n.delta_min), n.delta_F + dist, n.delta_F - dist * 1.000001, n.delta_min]
+    # Both samples near delta_F are ~dist away; the shortfall is set by the better of the two.
+    peak = sweep_peak(c, deltas)
+    shortfall = n.F_c - peak
+    assert shortfall > 1e-4 * n.F_c
+    assert shortfall == pytest.approx(0.5 * Fpp * dist ** 2, rel=0.1), \
+        approx_msg("coarse-sweep shortfall", 0.5 * Fpp * dist ** 2, shortfall)
+
+
+@pytest.mark.parametrize("g,R,E", SWEEP_GRID[:4])
+def test_contact_warm_start_sequence_matches_cold(g, R, E):
+    n = numerics(g, E, R)
+    scale = abs(n.delta_min)
+    c = JKRContact(g, E, R, "turning-point")
+    curve = JKRCurve(g, E, R)
+    c.force(0.0)
+    # Big jumps as well as small ones: the warm start must never change the answer.
+    seq = [0.0, 100 * scale, 1e-3 * scale, -0.5 * scale, 50 * scale, n.delta_F, n.delta_min * (1 - 1e-6), 0.0]
+    for d in seq:
+        got = c.force(float(d))
+        exp = curve.force_of_overlap(float(d))
+        assert got == pytest.approx(exp, rel=1e-13, abs=1e-15 * n.F_c), approx_msg("warm F(%r)" % d, exp, got)
+        assert c.contact_radius == pytest.approx(curve.radius_of_overlap(float(d)), rel=1e-13)
