@@ -152,7 +152,26 @@ def schema_lines():
 
 
 # --- loading and validation ---------------------------------------------------------------
+_YAML_CACHE = {}
+
+
 def _read_yaml(path):
+    """Parsed YAML of ``path`` (a fresh copy; parses are cached by modification time)."""
+    import copy
+    try:
+        stamp = os.stat(path).st_mtime_ns
+    except OSError:
+        stamp = None
+    cached = _YAML_CACHE.get(path)
+    if stamp is not None and cached is not None and cached[0] == stamp:
+        return copy.deepcopy(cached[1])
+    data = _parse_yaml(path)
+    if stamp is not None:
+        _YAML_CACHE[path] = (stamp, copy.deepcopy(data))
+    return data
+
+
+def _parse_yaml(path):
     if yaml is None:
         raise ParamsError(["pyyaml is not installed (apt-get install -y python3-yaml, or pip install pyyaml)"])
     try:

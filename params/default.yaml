@@ -87,3 +87,50 @@ simulation:
   gravity: auto               # auto | on | off
   log_stride: 10
   max_steps: 2000000
+
+# Sweeps of the study (python -m analysis sweep lists their runs).  Runs shared by two sweeps
+# are run once.  The paper's grids, plus a log-spaced surface-energy grid down to 1e-4 J/m2,
+# where measured surface energies of glass lie.
+sweeps:
+  jkr_surface_energy:
+    description: JKR pull-off force against surface energy at several time steps (paper's Fig. 2a, 3)
+    figures: [fig2a, fig3]
+    set: {simulation.law: jkr}
+    grid:
+      simulation.protocol: [pulloff, seed]
+      jkr.surface_energy_J_m2: {linspace: [50, 500, 10], logspace: [1.0e-4, 10, 6], values: [170]}
+      simulation.dt_fraction: [0.01, 0.02, 0.05, 0.2, 0.4]
+  jkr_time_step:
+    description: JKR pull-off force against time-step fraction at 170 J/m2 (paper's Fig. 2b)
+    figures: [fig2b]
+    set: {simulation.law: jkr, jkr.surface_energy_J_m2: 170}
+    grid:
+      simulation.protocol: [pulloff, seed]
+      simulation.dt_fraction: [0.01, 0.02, 0.025, 0.05, 0.1, 0.2, 0.4, 0.6, 0.8, 1.0]
+  jkr_breakoff:
+    description: the three JKR break-off conventions
+    set: {simulation.law: jkr, simulation.protocol: pulloff}
+    grid:
+      jkr.breakoff: [edem, force-minimum, turning-point]
+      jkr.surface_energy_J_m2: [1.0e-3, 0.05, 170]
+      simulation.dt_fraction: [0.02, 0.2]
+  linear_energy_density:
+    description: linear-cohesion pull-off force against energy density at several time steps (paper's Fig. 4)
+    figures: [fig4]
+    set: {simulation.law: linear}
+    grid:
+      simulation.protocol: [pulloff, seed]
+      linear.energy_density_J_m3: {logspace: [1.0e+5, 3.0e+6, 10]}
+      simulation.dt_fraction: [0.01, 0.025, 0.05, 0.2, 0.4]
+  linear_time_step:
+    description: linear-cohesion pull-off force against time-step fraction
+    set: {simulation.law: linear, linear.energy_density_J_m3: 1.0e+6}
+    grid:
+      simulation.protocol: [pulloff, seed]
+      simulation.dt_fraction: [0.01, 0.02, 0.025, 0.05, 0.1, 0.2, 0.4, 0.6, 0.8, 1.0]
+  baselines:
+    description: YADE's built-in DMT and plain Hertz
+    set: {simulation.protocol: pulloff}
+    grid:
+      simulation.law: [dmt, hertz]
+      simulation.dt_fraction: [0.02, 0.2]

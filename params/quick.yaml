@@ -2,3 +2,36 @@
 # physical values and their sources).  python -m analysis validate params/quick.yaml
 extends: default.yaml
 profile: quick
+
+# Small sweeps: one of each kind, sized for CI.
+sweeps:
+  jkr_surface_energy:
+    description: JKR pull-off force against surface energy (quick)
+    figures: [fig2a, fig3]
+    set: {simulation.law: jkr}
+    grid:
+      simulation.protocol: [pulloff, seed]
+      jkr.surface_energy_J_m2: {logspace: [1.0e-3, 1.0, 4], values: [170]}
+      simulation.dt_fraction: [0.02, 0.2]
+  jkr_time_step:
+    description: JKR pull-off force against time-step fraction (quick)
+    figures: [fig2b]
+    set: {simulation.law: jkr, jkr.surface_energy_J_m2: 170, simulation.protocol: pulloff}
+    grid:
+      simulation.dt_fraction: [0.02, 0.2, 1.0]
+  jkr_breakoff: null      # disabled in the quick profile
+  linear_energy_density:
+    description: linear-cohesion pull-off force against energy density (quick)
+    figures: [fig4]
+    set: {simulation.law: linear}
+    grid:
+      simulation.protocol: [pulloff, seed]
+      linear.energy_density_J_m3: {logspace: [2.0e+5, 2.0e+6, 3]}
+      simulation.dt_fraction: [0.025, 0.2]
+  linear_time_step: null
+  baselines:
+    description: YADE's built-in DMT and plain Hertz (quick)
+    set: {simulation.protocol: pulloff}
+    grid:
+      simulation.law: [dmt, hertz]
+      simulation.dt_fraction: [0.2]

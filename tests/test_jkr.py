@@ -245,9 +245,11 @@ def test_turning_point(g, R, E):
     # F at the turning point = -(5/9) F_c: rel 1e-11.
     assert n.F_t / n.F_c == pytest.approx(-5.0 / 9.0, rel=1e-11), approx_msg("F_t/F_c", -5 / 9, n.F_t / n.F_c)
     assert c.turning_point_force == pytest.approx(n.F_t, rel=1e-11), approx_msg("F_t", n.F_t, c.turning_point_force)
-    # The stable solve at (exactly, and rounding-wise slightly below) delta_min is the turning point.
-    assert c.force_of_overlap(c.turning_point_overlap) == pytest.approx(n.F_t, rel=1e-11)
-    assert c.radius_of_overlap(c.turning_point_overlap) == pytest.approx(n.a_t, rel=1e-12)
+    # The stable solve at the closed-form delta_min lands on the turning point.  There F and a
+    # move like sqrt(delta - delta_min): an error e ~ 1e-14 of delta/delta_s + 3 (rounding of
+    # the two routes to delta_min) gives s = u - 1 ~ sqrt(e/6) ~ 4e-8, i.e. ~1e-7 relative.
+    assert c.force_of_overlap(c.turning_point_overlap) == pytest.approx(n.F_t, rel=1e-7)
+    assert c.radius_of_overlap(c.turning_point_overlap) == pytest.approx(n.a_t, rel=1e-7)
 
 
 @pytest.mark.parametrize("g,R,E", GRID)
