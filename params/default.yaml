@@ -82,6 +82,14 @@ simulation:
   preload_value: 3.0
   hold_time_ratio: 0.0        # [Rayleigh steps]
   speed_ratio: 1.0e-3         # [characteristic overlaps per Rayleigh step]
+  ramp_time_ratio: 200.0      # [Rayleigh steps] smoothstep velocity ramps
+  initial_gap_ratio: 0.5      # [characteristic overlaps] sphere-sphere gap at the start
+  plate_damping_ratio: 0.5    # [-] dashpot on the plate contacts of free spheres (fraction of critical)
+  max_travel_ratio: 20.0      # [characteristic overlaps] approach travel cap
+  max_overlap_ratio: 0.05     # [-] stability guard: overlap / radius
+  ke_blowup_ratio: 1.0e+3     # [-] stability guard: kinetic energy / energy scale
+  socket_faces: 4             # seed: inclined facets per socket
+  socket_angle_deg: 45.0      # [deg] seed: socket facet inclination
   gap_margin_ratio: 2.0       # [characteristic overlaps]
   gravity_m_s2: 9.81
   gravity: auto               # auto | on | off

@@ -1,0 +1,195 @@
+"""Calibration: the law parameter whose simulated pull-off force equals a target force.
+
+For each law and target force (F_vdW,1 Rumpf-Molerus, F_vdW,2 Hamaker, or a force the user
+gives):
+
+1. the analytic inversion gives x0 (closed form: analysis.inverse);
+2. simulations bracket the target: x0 (1 -/+ h) with h chosen from the analytic sensitivity
+   d ln F / d ln x so that the bracket spans the target by a few tolerances, widened
+   geometrically until the simulated forces straddle it;
+3. a bracketing root-finder on the simulated force (regula falsi in log-log, Illinois
+   variant) until the simulated force is within ``tolerance`` of the target.
+
+Reported: the parameter, its uncertainty (the remaining force mismatch and the simulation's
+own discretisation error, |F_sim - F_analytic| / F_analytic, both mapped through the
+sensitivity), and the simulated sensitivity d ln F / d ln x between the bracket points — the
+paper's "a small change of the parameter gives an order-of-magnitude change of the force",
+quantified: a relative change dx/x changes the force by (d ln F / d ln x) dx/x.
+
+All simulations of one round (every law and target) go to the runner together, so YADE's
+start-up is paid once per core per round.
+"""
+import json
+import math
+import os
+import sys
+
+from . import inverse, references, runner as runner_mod
+from .sweep import RunSpec, run_id_for
+
+DEFAULT_TOLERANCE = 1e-3
+LAWS = ("jkr", "linear", "dmt")
+PARAM_KEY = {"jkr": "jkr.surface_energy_J_m2", "dmt": "dmt.surface_energy_J_m2",
+             "linear": "linear.energy_density_J_m3"}
+
+
+def named_targets(p):
+    t = references.target_forces(p)
+    return {"F_vdW1": t["F_vdW1_N"], "F_vdW2": t["F_vdW2_N"]}
+
+
+def analytic_parameter(p, law, force_N):
+    s = references.contact_setup(p)
+    return inverse.parameter_for_force(law, force_N, s["sphere_effective_modulus_Pa"],
+                                       s["sphere_effective_radius_m"], s["radius_m"])[1]
+
+
+class Case:
+    """One (law, target) calibration in progress."""
+
+    def __init__(self, p, law, target, force_N, tolerance):
+        self.law, self.target, self.force_N, self.tolerance = law, target, force_N, tolerance
+        self.key = PARAM_KEY[law]
+        self.x0 = analytic_parameter(p, law, force_N)
+        self.s_analytic = inverse.sensitivity_log_log(law)
+        self.evals = {}          # parameter -> summary
+        self.result = None
+        self.failure = None
+
+    def points(self):
+        pts = [(x, s["peak_tensile_force_N"]) for x, s in sorted(self.evals.items())
+               if s.get("outcome") == "pulled-off" and s.get("peak_tensile_force_N")]
+        return pts
+
+    def first_round(self):
+        h = min(0.5, 4.0 * self.tolerance / self.s_analytic)
+        return [self.x0, self.x0 * (1.0 - h), self.x0 * (1.0 + h)]
+
+    def next_points(self):
+        """Parameters to simulate next, or [] when finished (sets result or failure)."""
+        pts = self.points()
+        bad = [x for x, s in self.evals.items() if s.get("outcome") != "pulled-off"]
+        if bad and not pts:
+            self.failure = "no run pulled off (outcomes: %s)" % ", ".join(
+                sorted({self.evals[x].get("outcome", "?") for x in bad}))
+            return []
+        best = min(pts, key=lambda t: abs(t[1] - self.force_N))
+        if abs(best[1] - self.force_N) <= self.tolerance * self.force_N and self._bracket(pts):
+            self._finish(best, pts)
+            return []
+        lo, hi = self._bracket(pts) or (None, None)
+        if lo is None:
+            below = [t for t in pts if t[1] < self.force_N]
+            above = [t for t in pts if t[1] > self.force_N]
+            if len(self.evals) >= 12:
+                self.failure = "could not bracket the target in %d runs" % len(self.evals)
+                return []
+            if not above:
+                return [max(pts)[0] * 2.0 ** (1.0 / self.s_analytic)]
+            return [min(pts)[0] / 2.0 ** (1.0 / self.s_analytic)]
+        if len(self.evals) >= 16:
+            self.failure = "no convergence to %.1e in %d runs" % (self.tolerance, len(self.evals))
+            return []
+        # Regula falsi in log-log between the tightest bracket.
+        (x1, f1), (x2, f2) = lo, hi
+        t = (math.log(self.force_N) - math.log(f1)) / (math.log(f2) - math.log(f1))
+        x = math.exp(math.log(x1) + t * (math.log(x2) - math.log(x1)))
+        if x in self.evals:
+            x = math.sqrt(x1 * x2)
+        return [x]
+
+    def _bracket(self, pts):
+        below = [t for t in pts if t[1] <= self.force_N]
+        above = [t for t in pts if t[1] >= self.force_N]
+        if not below or not above:
+            return None
+        return max(below, key=lambda t: t[1]), min(above, key=lambda t: t[1])
+
+    def _finish(self, best, pts):
+        x, F = best
+        lo, hi = self._bracket(pts)
+        if hi[0] != lo[0] and hi[1] != lo[1]:
+            s_sim = (math.log(hi[1]) - math.log(lo[1])) / (math.log(hi[0]) - math.log(lo[0]))
+        else:
+            s_sim = self.s_analytic
+        summary = self.evals[x]
+        disc_err = summary.get("relative_error") or 0.0
+        mismatch = abs(F - self.force_N) / self.force_N
+        # Interpolated root of the simulated curve, and the spread that remains around it.
+        t = (math.log(self.force_N) - math.log(lo[1])) / (math.log(hi[1]) - math.log(lo[1])) if hi[1] != lo[1] else 0.0
+        x_root = math.exp(math.log(lo[0]) + t * (math.log(hi[0]) - math.log(lo[0])))
+        uncertainty = x_root * (mismatch + disc_err) / abs(s_sim)
+        self.result = {
+            "law": self.law, "target": self.target, "target_force_N": self.force_N,
+            "parameter_name": self.key.split(".", 1)[1], "parameter_key": self.key,
+            "analytic_parameter": self.x0, "simulated_parameter": x_root,
+            "closest_run_parameter": x, "uncertainty": uncertainty,
+            "sensitivity_dlnF_dlnp": s_sim, "sensitivity_analytic": self.s_analytic,
+            "simulated_force_N": F, "relative_error": mismatch,
+            "discretisation_error": disc_err, "tolerance": self.tolerance,
+            "runs": [{"parameter": xx, "peak_tensile_force_N": ff,
+                      "run_id": self.evals[xx].get("run_id")} for xx, ff in pts],
+        }
+
+
+def _spec(case, x):
+    over = {"simulation.law": case.law, case.key: float("%.12g" % x)}
+    rid = "calib-%s-%s-%s" % (case.law, case.target, run_id_for(over).split("-", 2)[-1])
+    return RunSpec("calibration", over, rid), float("%.12g" % x)
+
+
+def calibrate(p, runs_dir, laws=LAWS, targets=None, tolerance=DEFAULT_TOLERANCE, jobs=None,
+              force=False, stream=sys.stderr, max_rounds=12):
+    """Calibrate every law against every target; returns the calibration dict (JSON-ready)."""
+    if not (0 < tolerance < 0.5):
+        raise ValueError("tolerance %r: must lie in (0, 0.5)" % tolerance)
+    targets = targets or named_targets(p)
+    cases = [Case(p, law, name, F, tolerance) for law in laws for name, F in targets.items()]
+    pending = {id(c): c.first_round() for c in cases}
+    for round_no in range(max_rounds):
+        specs = []
+        for c in cases:
+            for x in pending.get(id(c), []):
+                spec, xr = _spec(c, x)
+                specs.append((c, xr, spec))
+        if not specs:
+            break
+        stream.write("calibration round %d: %d run(s)\n" % (round_no + 1, len(specs)))
+        runner_mod.run(p, [s for _, _, s in specs], runs_dir, jobs=jobs, force=force, stream=stream)
+        for c, xr, spec in specs:
+            with open(runner_mod.summary_path(runs_dir, spec.run_id)) as fh:
+                summary = json.load(fh)
+            summary.setdefault("run_id", spec.run_id)
+            c.evals[xr] = summary
+        pending = {id(c): c.next_points() for c in cases if c.result is None and c.failure is None}
+    out = {"tolerance": tolerance, "dt_fraction": p["simulation.dt_fraction"],
+           "protocol": p["simulation.protocol"], "results": [], "failures": []}
+    for c in cases:
+        if c.result is not None:
+            out["results"].append(c.result)
+        else:
+            out["failures"].append({"law": c.law, "target": c.target, "target_force_N": c.force_N,
+                                    "reason": c.failure or "not finished in %d rounds" % max_rounds})
+    return out
+
+
+def write_calibration(data, path):
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    with open(path + ".tmp", "w") as fh:
+        json.dump(data, fh, indent=2)
+    os.replace(path + ".tmp", path)
+
+
+def format_calibration(data):
+    lines = ["Calibration (protocol %s, dt fraction %g, tolerance %.1e on the force)"
+             % (data["protocol"], data["dt_fraction"], data["tolerance"])]
+    for r in data["results"]:
+        lines.append("  %-6s %-7s F = %.4g N: %s = %.6g +- %.2g (analytic %.6g); simulated %.6g N "
+                     "(error %.1e); d ln F / d ln p = %.3f (analytic %g); %d runs"
+                     % (r["law"], r["target"], r["target_force_N"], r["parameter_name"],
+                        r["simulated_parameter"], r["uncertainty"], r["analytic_parameter"],
+                        r["simulated_force_N"], r["relative_error"], r["sensitivity_dlnF_dlnp"],
+                        r["sensitivity_analytic"], len(r["runs"])))
+    for f in data["failures"]:
+        lines.append("  %-6s %-7s FAILED: %s" % (f["law"], f["target"], f["reason"]))
+    return "\n".join(lines)

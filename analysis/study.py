@@ -1,0 +1,89 @@
+"""The whole study, one step after the other; each step reads only what the one before wrote.
+
+    params ──► sweeps ──► runs/ (YADE) ──► reduced.csv ──► convergence.csv
+                                                  └──► calibration.json (YADE runs of its own)
+                                                         └──► figures/ ──► report.md, report.html
+
+Everything lands under one results root (default ``results/``).  Raw run output
+(``runs/``, ``calibration_runs/``) is never rewritten by the later steps; reduced tables,
+figures and the report are derived and rebuilt every time.  A killed study resumes: runs whose
+summary exists (from the same parameters) are skipped.
+"""
+import json
+import os
+import sys
+import time
+
+from . import calibrate, convergence, figures, reduce, report, runner, sweep
+
+
+def paths(results_dir):
+    return {
+        "runs": os.path.join(results_dir, "runs"),
+        "calibration_runs": os.path.join(results_dir, "calibration_runs"),
+        "reduced": os.path.join(results_dir, "reduced.csv"),
+        "convergence": os.path.join(results_dir, "convergence.csv"),
+        "convergence_summary": os.path.join(results_dir, "convergence_summary.json"),
+        "calibration": os.path.join(results_dir, "calibration.json"),
+        "figures": os.path.join(results_dir, "figures"),
+    }
+
+
+def run_study(p, results_dir, jobs=None, force=False, runner_mode="inprocess", stream=sys.stderr,
+              out=sys.stdout, tolerance=convergence.DEFAULT_TOLERANCE,
+              calibration_tolerance=calibrate.DEFAULT_TOLERANCE):
+    """Run every step of the study for resolved params ``p``; returns the paths written."""
+    t0 = time.monotonic()
+    where = paths(results_dir)
+    os.makedirs(results_dir, exist_ok=True)
+
+    def step(text):
+        stream.write("\n== %s (%.0f s)\n" % (text, time.monotonic() - t0))
+        stream.flush()
+
+    step("sweeps of profile %s (%s)" % (p.profile, p.path))
+    runs = sweep.expand(p)
+    for name, n in sweep.count_by_sweep(runs).items():
+        stream.write("  %-24s %4d runs\n" % (name, n))
+    results, skipped = runner.run(p, runs, where["runs"], jobs=jobs, force=force, mode=runner_mode,
+                                  stream=stream)
+
+    step("reduce %s" % where["runs"])
+    df = reduce.reduce_runs(where["runs"])
+    reduce.write_reduced(df, where["reduced"])
+    stream.write("  %d runs; status: %s\n" % (len(df), reduce.status_counts(df)))
+
+    step("time-step convergence")
+    table = convergence.convergence_table(df, tolerance=tolerance)
+    convergence.write_convergence(table, where["convergence"])
+    summary = convergence.summarise_convergence(table, tolerance=tolerance)
+    with open(where["convergence_summary"] + ".tmp", "w") as fh:
+        json.dump(convergence._jsonable(summary), fh, indent=2)
+    os.replace(where["convergence_summary"] + ".tmp", where["convergence_summary"])
+    for law in summary.values():
+        for sentence in law["sentences"]:
+            stream.write("  %s\n" % sentence)
+
+    step("calibration against F_vdW,1 and F_vdW,2 (protocol %s, dt fraction %g)"
+         % (p["simulation.protocol"], p["simulation.dt_fraction"]))
+    cal = calibrate.calibrate(p, where["calibration_runs"], tolerance=calibration_tolerance, jobs=jobs,
+                              force=force, stream=stream)
+    calibrate.write_calibration(cal, where["calibration"])
+    stream.write(calibrate.format_calibration(cal) + "\n")
+
+    step("figures")
+    figs = figures.make_all_figures(df, where["figures"], calibration=cal, runs_dir=where["runs"], params=p,
+                                    tolerance=tolerance)
+    stream.write("  %d figures in %s\n" % (sum(1 for v in figs.values() if v), where["figures"]))
+
+    step("report")
+    written = report.write_report(results_dir, df, cal, {"table": table, "summary": summary, "tolerance": tolerance},
+                                  figs, p, reduced_path=where["reduced"], runs_dir=where["runs"],
+                                  calibration_path=where["calibration"], tolerance=tolerance)
+    total = time.monotonic() - t0
+    out.write("Study done in %.1f s: %d runs (%d made, %d skipped), report %s\n"
+              % (total, len(runs), len(results), skipped, written["markdown"]))
+    if cal["failures"]:
+        out.write("Warning: %d calibration(s) failed; see %s\n" % (len(cal["failures"]), where["calibration"]))
+    where.update(written)
+    return where

@@ -1,0 +1,154 @@
+"""Thin user contact laws of the pull-off scene: state per contact, physics from ``analysis``.
+
+SI units; a contact's normal force is positive when repulsive, negative when tensile (eq 4).
+Nothing here restates a formula: every force comes from
+
+- ``analysis.jkr.JKRContact.force``                  (jkr: eqs 4-5 with hysteresis and break-off),
+- ``analysis.linear_cohesion.LinearCohesionCurve.force`` (linear: eqs 9-10),
+- ``analysis.contact.hertz_force``                   (hertz: no cohesion),
+- ``analysis.dmt.dmt_force``                          (dmt: only as the analytic curve that
+  YADE's built-in C++ law is checked against; the run itself uses YADE's law).
+
+Each contact object has ``force(delta) -> F`` (the per-step call, updates the state),
+``in_contact`` (bool, after the last call) and ``contact_radius`` (m, NaN where the law has
+none).  ``curve_force(delta)`` is the stateless analytic curve on the contact branch (for the
+point-by-point check of the log and for equilibrium solves).
+"""
+from analysis import contact as _contact
+from analysis import dmt as _dmt
+from analysis.jkr import JKRContact
+from analysis.linear_cohesion import LinearCohesionCurve
+
+NAN = float("nan")
+
+
+class JKRUserContact(JKRContact):
+    """analysis.jkr.JKRContact as it is, plus the stateless curve for checks."""
+
+    __slots__ = ()
+
+    def curve_force(self, delta_m):
+        return self.curve.force_of_overlap(delta_m)
+
+    def branch_start(self):
+        """Left end of the branch on which F(delta) increases: the force minimum delta_F."""
+        return self.curve.overlap_at_force_minimum
+
+    def seat(self, delta_m):
+        """Put the contact into the 'in contact' state at ``delta_m`` (an initial condition)."""
+        self.in_contact = True
+        return self.force(delta_m)
+
+
+class LinearUserContact:
+    """Hertz + linear cohesion (eqs 9-10): no hysteresis; in contact while delta > 0."""
+
+    __slots__ = ("curve", "in_contact", "_force")
+
+    def __init__(self, energy_density_J_m3, E_eff, R_eff, R_particle):
+        self.curve = LinearCohesionCurve(energy_density_J_m3, E_eff, R_eff, R_particle)
+        self._force = self.curve.force
+        self.in_contact = False
+
+    def force(self, delta_m):
+        self.in_contact = delta_m > 0.0
+        return self._force(delta_m)
+
+    def curve_force(self, delta_m):
+        return self._force(delta_m)
+
+    def branch_start(self):
+        return self.curve.overlap_at_force_minimum
+
+    def seat(self, delta_m):
+        return self.force(delta_m)
+
+    contact_radius = NAN
+
+
+class HertzUserContact:
+    """Hertz repulsion only (law 'hertz'): in contact while delta > 0."""
+
+    __slots__ = ("E", "R", "in_contact")
+
+    def __init__(self, E_eff, R_eff):
+        self.E, self.R = E_eff, R_eff
+        self.in_contact = False
+
+    def force(self, delta_m):
+        self.in_contact = delta_m > 0.0
+        return _contact.hertz_force(delta_m, self.E, self.R)
+
+    def curve_force(self, delta_m):
+        return _contact.hertz_force(delta_m, self.E, self.R)
+
+    def branch_start(self):
+        return 0.0
+
+    def seat(self, delta_m):
+        return self.force(delta_m)
+
+    contact_radius = NAN
+
+
+class DMTCurve:
+    """The analytic DMT curve (analysis.dmt) of one YADE built-in contact: for checks and seats."""
+
+    __slots__ = ("gamma", "E", "R")
+
+    def __init__(self, surface_energy_J_m2, E_eff, R_eff):
+        self.gamma, self.E, self.R = surface_energy_J_m2, E_eff, R_eff
+
+    def curve_force(self, delta_m):
+        return _dmt.dmt_force(delta_m, self.gamma, self.E, self.R)
+
+    def branch_start(self):
+        return 0.0
+
+    @property
+    def adhesion_force(self):
+        return _dmt.dmt_pulloff_force(self.gamma, self.R)
+
+
+def make_user_contact(law, parameter, E_eff, R_eff, R_particle, breakoff):
+    """The per-step contact object of a user law ('jkr', 'linear' or 'hertz')."""
+    if law == "jkr":
+        return JKRUserContact(parameter, E_eff, R_eff, breakoff)
+    if law == "linear":
+        return LinearUserContact(parameter, E_eff, R_eff, R_particle)
+    if law == "hertz":
+        return HertzUserContact(E_eff, R_eff)
+    raise ValueError("no user law %r (user laws: jkr, linear, hertz)" % law)
+
+
+def equilibrium_overlap(curve_force, branch_start_m, target_force_N, scale_m, rtol=1e-13):
+    """Overlap on the rising branch where ``curve_force(delta) == target_force_N``  [m].
+
+    The branch starts at ``branch_start_m`` (where the curve is smallest: JKR's delta_F,
+    linear cohesion's delta*, 0 for Hertz/DMT) and rises without bound.  Bisection on the
+    analytic curve itself, so the seat is an equilibrium of the very law the run uses.
+    Returns None when the branch cannot supply ``target_force_N`` (e.g. Hertz asked for a
+    tensile force).  ``scale_m`` (> 0) sets the first bracket.
+    """
+    lo = branch_start_m
+    if curve_force(lo) > target_force_N:
+        return None
+    step = max(scale_m, abs(lo), 1e-300)
+    hi = lo + step
+    for _ in range(200):
+        if curve_force(hi) >= target_force_N:
+            break
+        lo, step = hi, 2.0 * step
+        hi = lo + step
+    else:
+        return None
+    for _ in range(300):
+        mid = 0.5 * (lo + hi)
+        if curve_force(mid) < target_force_N:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo <= rtol * max(abs(hi), scale_m):
+            break
+    return 0.5 * (lo + hi)
+

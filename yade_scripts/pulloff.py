@@ -1,0 +1,87 @@
+# -*- coding: utf-8 -*-
+"""Two-sphere pull-off test of a cohesive DEM contact law, in YADE 2023.02a.
+
+Purpose
+    Measure the largest tensile force of the sphere-sphere contact of two equal spheres pulled
+    apart between two facet plates, and compare it with the analytic pull-off of the law
+    (analysis.references.LawReference).
+Reference
+    Lupo M., Sofia D., Barletta D., Poletto M., 2019, Calibration of DEM Simulation of Cohesive
+    Particles, Chemical Engineering Transactions 74, 379-384, doi:10.3303/CET1974064: the
+    simulation of its section 2.3 (Figure 1) with the laws of eqs (4)-(10), time step eq (11);
+    reproduced and corrected (shared/reference/physics.md: with eqs (4)-(5) the JKR pull-off is
+    3 pi gamma R*, twice the paper's eq 8).
+Usage
+    yade -n yade_scripts/pulloff.py [--params FILE] [--law jkr|linear|dmt|hertz]
+         [--protocol pulloff|seed|kinematic] [--dt-fraction F | --dt SECONDS]
+         [--set KEY=VALUE ...] [--out DIR] [--run-id ID] [--help]
+    e.g.  yade -n yade_scripts/pulloff.py --law jkr --dt-fraction 0.2 --set jkr.breakoff=force-minimum
+    (with or without -x: the script always exits by itself).  yade-batch: a table whose columns
+    are these option names (see yade_scripts/options.py), then
+    yade-batch TABLE yade_scripts/pulloff.py.
+Units
+    SI throughout (m, kg, s, N, Pa, J/m2, J/m3).  Every parameter is declared once, with its
+    unit, default and meaning, in analysis/params.py (SCHEMA) and params/default.yaml;
+    ``python3 -m analysis schema`` lists them.  The time step is a fraction of the Rayleigh
+    step of eq (11) (simulation.dt_fraction; --dt gives it in seconds instead).
+Protocols
+    pulloff    (default) lower sphere held by its plate; the upper sphere a free body carried
+               by the top plate through its adhesive plate contact: dynamics included.
+    seed       the paper's procedure: both spheres free, each seated in a socket (the plate's
+               "hole") of inclined facets, gravity on; the lower sphere may be lifted off.
+    kinematic  the upper sphere moved rigidly with the top plate, no dynamics: the exactness
+               reference.
+Laws (sphere-sphere and sphere-plate; the plate contacts have their own parameter, by default
+making them plate_strength_factor (2) times stronger than the sphere-sphere contact)
+    jkr        user law, analysis.jkr.JKRContact (eqs 4-5, hysteretic, break-off jkr.breakoff)
+    linear     user law, Hertz + linear cohesion (eqs 9-10), analysis.linear_cohesion
+    dmt        YADE's built-in Law2_ScGeom_MindlinPhys_Mindlin(includeAdhesion=True), baseline
+    hertz      user law, no cohesion
+    Head-on test: only the vertical translation of the spheres is free, friction angles are 0,
+    and no tangential force or rolling is computed (it cannot change the normal force).
+Output
+    <out>/<run-id>.csv (log every simulation.log_stride steps) and <out>/<run-id>.json
+    (summary, with every resolved parameter), written atomically; one RESULT line on stdout.
+Exit status
+    0 valid run (pulled-off, plate-broke-first, never-contacted); 2 bad input ('Error: ...',
+    nothing written); 3 unstable (no force reported); 4 simulation.max_steps reached.
+
+The code: options.py (arguments), scene.py (MATERIAL, GEOMETRY, ENGINES), laws.py (user
+laws), driver.py (RUN, OUTPUT).
+"""
+import os
+import sys
+
+# yade exec()s this file with its own globals (__file__ is /usr/bin/yade): find the repository
+# from the script path, and make `analysis` and `yade_scripts` importable.
+_me = globals().get("__file__") or ""
+if not _me.endswith("pulloff.py"):
+    _me = sys.argv[0]
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(_me)))
+if ROOT not in sys.path:
+    sys.path.insert(0, ROOT)
+
+from yade_scripts import driver, options  # noqa: E402
+
+
+def main(argv):
+    """Parse, run, print the result line; returns the exit status."""
+    # ============================ PARAMETERS ==========================
+    try:
+        p, out_dir, run_id = options.parse(options.table_argv() + list(argv))
+    except options.HelpShown:
+        return 0
+    except options.UsageError as exc:
+        sys.stderr.write("Error: %s\n" % exc)
+        sys.stderr.flush()
+        return 2
+    # ============================ RUN ================================
+    summary = driver.run(p, out_dir, run_id=run_id)
+    # ============================ OUTPUT =============================
+    sys.stdout.write(driver.result_line(summary) + "\n")
+    sys.stdout.flush()
+    return summary["exit_status"]
+
+
+if __name__ in ("__main__", "builtins") or sys.argv[0].endswith("pulloff.py"):
+    sys.exit(main(sys.argv[1:]))
