@@ -291,11 +291,12 @@ def write_convergence(table, path):
     return path
 
 
-def _jsonable(obj):
+def jsonable(obj):
+    """``obj`` with numpy scalars as Python numbers and NaN as None (for json.dump)."""
     if isinstance(obj, dict):
-        return {k: _jsonable(v) for k, v in obj.items()}
+        return {k: jsonable(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
+        return [jsonable(v) for v in obj]
     if isinstance(obj, (np.floating, float)):
         return None if math.isnan(obj) else float(obj)
     if isinstance(obj, (np.integer,)):
@@ -303,6 +304,9 @@ def _jsonable(obj):
     if isinstance(obj, np.bool_):
         return bool(obj)
     return obj
+
+
+_jsonable = jsonable   # the older name
 
 
 # --- CLI -------------------------------------------------------------------------------------
@@ -316,7 +320,7 @@ def cmd_convergence(args, out):
         write_convergence(table, args.output)
     if getattr(args, "json", False):
         t = table.copy()
-        json.dump(_jsonable({"tolerance": args.tolerance, "summary": summary,
+        json.dump(jsonable({"tolerance": args.tolerance, "summary": summary,
                              "groups": t.to_dict(orient="records")}), out, indent=2)
         out.write("\n")
         return

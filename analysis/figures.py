@@ -57,6 +57,7 @@ LAW_NAMES = {"jkr": "JKR", "linear": "linear cohesion", "dmt": "DMT (YADE built-
 PAPER_FIG2B_GAMMA = 170.0       # J/m2, the surface energy of the paper's Fig. 2b
 PAPER_FIG3_DT_FRACTION = 0.02   # the time step of the paper's Fig. 3
 PANEL_SIZE = (6.2, 4.6)
+MAX_PLOT_POINTS = 5000         # a logged curve is thinned to this many points for plotting
 DPI = 150
 CONSTRAINED = False   # True: matplotlib's constrained layout (about 40 % slower)
 TARGET_STYLE = {"F_vdW1_N": ("tab:red", r"$F_{vdW,1}$ (Rumpf-Molerus, eq 2)"),
@@ -195,7 +196,7 @@ def _excluded_note(ax, n_excluded):
 def _log_axes(ax, x=None, y=None):
     x = np.asarray([v for v in (x if x is not None else []) if np.isfinite(v) and v > 0])
     y = np.asarray([v for v in (y if y is not None else []) if np.isfinite(v) and v > 0])
-    if len(x) and x.max() / x.min() > 10:
+    if len(x) and x.max() / x.min() >= 10:
         ax.set_xscale("log")
     if len(y) and y.max() / y.min() > 10:
         ax.set_yscale("log")
@@ -262,7 +263,7 @@ def _short_number(v, _pos=None):
     return ("%g" % v) if 1e-3 <= abs(v) < 1e4 else ("%.2g" % v)
 
 
-def _finish(ax, title, xlabel, ylabel=FORCE_LABEL, legend_below=False):
+def _finish(ax, title, xlabel, ylabel=FORCE_LABEL, legend_below=True):
     ax.set_title(title)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
@@ -449,7 +450,10 @@ def read_log(path, needed=()):
     ``needed``: logical names (keys of :data:`LOG_COLUMNS`) that must be present; raises
     ValueError naming the missing ones.
     """
-    df = pd.read_csv(path, on_bad_lines="skip", engine="python")
+    try:
+        df = pd.read_csv(path, on_bad_lines="skip", low_memory=False)
+    except pd.errors.ParserError:       # the C parser gives up on some damaged files
+        df = pd.read_csv(path, on_bad_lines="skip", engine="python")
     df.columns = [str(c).strip() for c in df.columns]
     rename = {}
     for names in LOG_COLUMNS.values():
@@ -559,7 +563,11 @@ def fig_force_overlap(df, out_dir, runs_dir=None, params=None, name="force_overl
             except (ValueError, OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
                 warnings.warn("%s: %s: %s" % (name, r["run_id"], exc), FigureSkipped, stacklevel=2)
                 continue
-            log = log[[col("overlap"), col("force")]].dropna()
+            log = log[[col("overlap"), col("force")]].dropna().reset_index(drop=True)
+            if len(log) > MAX_PLOT_POINTS:   # thin long logs for plotting; keep the peak row
+                keep = np.linspace(0, len(log) - 1, MAX_PLOT_POINTS).astype(int)
+                keep = np.unique(np.append(keep, int(log[col("force")].to_numpy().argmin())))
+                log = log.iloc[keep]
             if len(log) >= 2:
                 curves.append((r, log))
         if curves:

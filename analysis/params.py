@@ -147,6 +147,10 @@ SCHEMA = {
                                        "stability guard: kinetic energy limit / (force scale x characteristic overlap)"),
     "simulation.socket_faces": Spec(int, "-", lambda v: None if 3 <= v <= 8 else "must lie in [3, 8]", 4,
                                     "seed protocol: number of inclined facets of each socket"),
+    "simulation.socket_adhesion": Spec(str, "-", _choice(("on", "off")), "on",
+                                       "seed protocol: on, the sockets carry the law's plate adhesion (the "
+                                       "pull-off is measured); off, Hertz only (the lower sphere is lifted off "
+                                       "and what is measured is its weight plus inertia)"),
     "simulation.socket_angle_deg": Spec(float, "deg", lambda v: None if 40.0 <= v <= 80.0 else
                                         "must lie in [40, 80] degrees (the upper socket clears the lower "
                                         "sphere)", 45.0,
@@ -302,6 +306,8 @@ def _coerce(key, raw, path, errors):
             return None
         value = int(value)
     elif spec.kind is str:
+        if isinstance(value, bool):
+            value = "on" if value else "off"   # YAML 1.1 reads a bare on/off as a boolean
         if not isinstance(value, str):
             errors.append("%s: %s = %r: must be text" % (path, key, value))
             return None

@@ -35,7 +35,7 @@ FLAGS = (
 )
 STATUS_OK = "ok"
 
-OUTCOMES = ("pulled-off", "plate-broke-first", "unstable", "never-contacted", "max-steps")
+OUTCOMES = ("pulled-off", "lifted-off", "plate-broke-first", "unstable", "never-contacted", "max-steps")
 PARAM_PREFIX = "param."
 
 #: Base columns of the reduced table, in order; the ``param.<dotted key>`` columns follow.
@@ -111,13 +111,14 @@ def find_summaries(runs_dir):
 
     ``data`` is the parsed object of a summary; a ``*.json`` that does not parse is returned
     with ``data = None`` and the parse error (a damaged summary).  Valid JSON without the keys
-    ``law`` and ``outcome`` is not a summary and is left out.
+    ``law`` and ``outcome`` is not a summary and is left out, and so are hidden files and
+    folders (the runner's ``.batches``).
     """
     if not os.path.isdir(runs_dir):
         raise OSError("runs directory %r does not exist or is not a directory" % runs_dir)
     found = []
     for folder, dirs, files in os.walk(runs_dir):
-        dirs.sort()
+        dirs[:] = sorted(d for d in dirs if not d.startswith("."))   # .batches etc.: machinery
         for name in sorted(files):
             if not name.endswith(".json") or name.startswith("."):
                 continue
@@ -161,11 +162,15 @@ def check_log(path, steps=None, stride=None):
     n_bad_middle = 0
     last_step = math.nan
     step_col = header.index("step") if "step" in header else None
-    for i, line in enumerate(rows):
-        fields = next(csv.reader([line]))
-        last = i == len(rows) - 1
+    n_commas = len(header) - 1
+    for line in rows[:-1]:
+        # numeric logs have no quoted fields: counting separators is enough (and fast)
+        if line.count(",") != n_commas and len(next(csv.reader([line]))) != len(header):
+            n_bad_middle += 1
+    if rows:
+        fields = next(csv.reader([rows[-1]]))
         ok = len(fields) == len(header)
-        if ok and last:
+        if ok:
             try:
                 values = [float(f) for f in fields]
             except ValueError:
@@ -174,12 +179,8 @@ def check_log(path, steps=None, stride=None):
                 if step_col is not None:
                     last_step = values[step_col]
         if not ok:
-            if last:
-                flags.add("log-truncated")
-                problems.append("last log row is malformed (%d fields, header has %d)"
-                                % (len(fields), len(header)))
-            else:
-                n_bad_middle += 1
+            flags.add("log-truncated")
+            problems.append("last log row is malformed (%d fields, header has %d)" % (len(fields), len(header)))
     if n_bad_middle:
         flags.add("log-malformed")
         problems.append("%d log row(s) before the last have the wrong number of fields" % n_bad_middle)

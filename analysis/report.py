@@ -155,8 +155,8 @@ def seed_verdict(seed):
     if not seed.get("runs") or not np.isfinite(rw):
         return "no seed run to judge"
     if np.isfinite(rr) and abs(rr - 1.0) <= 0.1:
-        return ("here it matches the adhesion reference: the lower sphere stayed seated until the "
-                "sphere-sphere contact broke")
+        return ("it matches the adhesion reference: the lower sphere stayed seated until the "
+                "sphere-sphere contact broke, so it is the adhesion, not the weight and inertia")
     if rw < 10.0 and (not np.isfinite(rr) or rr < 0.5):
         return "it is the weight and inertia of the hanging lower sphere, not the adhesion"
     return "it is neither the adhesion reference nor the weight alone"
@@ -295,6 +295,21 @@ def _section_targets(p, E, Rs, R):
     return out
 
 
+def _calibrate_command(cal, cal_shown):
+    """The command that rewrites the calibration file (its runs go beside it, in
+    calibration_runs/, as in the study's layout)."""
+    out = cal_shown or "results/calibration.json"
+    runs = (os.path.dirname(out) or ".") + "/calibration_runs"
+    cmd = "python -m analysis calibrate --runs-dir %s -o %s" % (runs, out)
+    if isinstance(cal.get("tolerance"), (int, float)):
+        cmd += " --tolerance %g" % cal["tolerance"]
+    if cal.get("protocol"):
+        cmd += " --set simulation.protocol=%s" % cal["protocol"]
+    if isinstance(cal.get("dt_fraction"), (int, float)):
+        cmd += " --set simulation.dt_fraction=%g" % cal["dt_fraction"]
+    return cmd
+
+
 def _section_calibration(cal, Rs, cal_shown):
     out = ["## Calibration", ""]
     if not cal or not cal.get("results"):
@@ -306,6 +321,13 @@ def _section_calibration(cal, Rs, cal_shown):
             "convention (twice ours) is shown beside it."
             % (_pct(cal.get("tolerance")) if isinstance(cal.get("tolerance"), (int, float)) else "–",
                cal_shown or "calibration data"), ""]
+    setting = []
+    if cal.get("protocol"):
+        setting.append("protocol `%s`" % cal["protocol"])
+    if isinstance(cal.get("dt_fraction"), (int, float)):
+        setting.append("time step %s of the Rayleigh step" % _pct(cal["dt_fraction"]))
+    if setting:
+        out += ["The calibration runs used %s." % " and ".join(setting), ""]
     rows = []
     for r in cal["results"]:
         unit = {"surface_energy_J_m2": "J/m²", "energy_density_J_m3": "J/m³"}.get(r["parameter_name"], "")
@@ -329,6 +351,12 @@ def _section_calibration(cal, Rs, cal_shown):
                       _g(r.get("simulated_parameter")), _g(r.get("uncertainty"), 2), unit,
                       _g(r["analytic_parameter"])))
     out.append("")
+    for f in cal.get("failures") or []:
+        out.append("- **Not calibrated**: %s, target %s (%s N): %s." % (
+            f.get("law"), f.get("target"), _g(f.get("target_force_N")), f.get("reason")))
+    if cal.get("failures"):
+        out.append("")
+    out += ["Regenerate: `%s`." % _calibrate_command(cal, cal_shown), ""]
     if any(r["law"] == "linear" for r in cal["results"]):
         out += ["With linear cohesion the force grows as k³ (d ln F / d ln k = 3): a relative error e of "
                 "k gives about 3e in the force. This, not a numerical effect, is why the paper finds that "
@@ -416,10 +444,12 @@ def _section_differences(df, p, E, Rs, table, summary, seed, tolerance, demo_gam
     out += ["### What the `seed` protocol measures", "",
             "The paper's procedure seats each sphere in a hole of a plate and pulls the upper plate away; the "
             "force it reports is the largest contact force once the lower particle \"is attracted from the "
-            "other one\". When adhesion is stronger than the lower sphere's weight, the lower sphere is "
-            "lifted and hangs from the upper one: the contact force is then what it takes to hold and "
-            "accelerate it, m (g + a) (Newton's law for the lower sphere), not the adhesion the contact could "
-            "bear. One 100 µm glass bead weighs W = %s N (m = %s kg)." % (_g(w, 3), _g(seed["mass_kg"], 3)), ""]
+            "other one\". If the lower sphere leaves its seat (its contact with the lower plate is weaker than "
+            "the sphere-sphere contact), it hangs from the upper one: the contact force is then what it takes "
+            "to hold and accelerate it, m (g + a) (Newton's law for the lower sphere, a its upward "
+            "acceleration), not the adhesion the contact could bear. Only if the seat holds the lower sphere "
+            "until the sphere-sphere contact breaks is the measured force the adhesion. One 100 µm glass bead "
+            "weighs W = %s N (m = %s kg)." % (_g(w, 3), _g(seed["mass_kg"], 3)), ""]
     if seed["runs"]:
         out += ["In the %d `seed` runs with a measured force, the force is a median %s × W and %s × the "
                 "analytic adhesion reference%s."
@@ -427,7 +457,8 @@ def _section_differences(df, p, E, Rs, table, summary, seed, tolerance, demo_gam
                    _g(seed["median_peak_over_reference"], 3),
                    "" if not np.isfinite(seed["median_peak_over_newton"]) else
                    "; against m (g + a) at the peak, from the logged motion of the lower sphere, it is a "
-                   "median %s ×" % _g(seed["median_peak_over_newton"], 3)), "", seed_verdict(seed) + ".", ""]
+                   "median %s ×" % _g(seed["median_peak_over_newton"], 3)), "",
+                "In these runs " + seed_verdict(seed) + ".", ""]
         rows = [[x["run_id"], x["law"], _g(x["parameter"]), _pct(x["dt_fraction"]), x["outcome"],
                  _g(x["peak_N"], 3), _g(x["reference_N"], 3), _g(x["peak_over_weight"], 3),
                  _g(x["newton_N"], 3)] for x in seed["runs"][:MAX_LISTED_RUNS]]
@@ -504,8 +535,9 @@ def _section_reproduce(results_dir, reduced_shown, runs_shown, cal_shown, fig_di
            "python -m analysis targets          # the target forces and the parameters they need",
            "python -m analysis schema           # every parameter key, unit and default",
            "```", "",
-           "The calibration table comes from `python -m analysis calibrate` (see its `--help`); the runs "
-           "themselves from the YADE scripts (`yade_scripts/`).", ""]
+           "The calibration comes from `python -m analysis calibrate` (the command is under the calibration "
+           "table), the runs themselves from the YADE scripts (`yade_scripts/`, run by `python -m analysis "
+           "run`); `python -m analysis study` runs every step.", ""]
     return out
 
 
@@ -554,8 +586,8 @@ def build_markdown(results_dir, reduced_df, calibration, convergence, figures, p
                           {"jkr": "JKR", "linear": "linear cohesion"}[law], proto, _pct(tolerance), _pct(req),
                           _pct(f["claim_dt_fraction"]), VERDICT_WORDS.get(f["verdict"], f["verdict"])))
     if seed["runs"]:
-        md.append("- The `seed` protocol (the paper's set-up) measures a median %s × the weight of one sphere "
-                  "(W = %s N) and %s × the adhesion reference: %s." % (
+        md.append("- The `seed` protocol (the paper's set-up) measured a median %s × the weight of one sphere "
+                  "(W = %s N) and %s × the adhesion reference; %s." % (
                       _g(seed["median_peak_over_weight"], 3), _g(seed["weight_N"], 3),
                       _g(seed["median_peak_over_reference"], 3), seed_verdict(seed)))
     else:

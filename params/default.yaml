@@ -89,6 +89,7 @@ simulation:
   max_overlap_ratio: 0.05     # [-] stability guard: overlap / radius
   ke_blowup_ratio: 1.0e+3     # [-] stability guard: kinetic energy / energy scale
   socket_faces: 4             # seed: inclined facets per socket
+  socket_adhesion: "on"       # seed: on (adhesive sockets) | off (Hertz sockets: lower sphere lifted off)
   socket_angle_deg: 45.0      # [deg] seed: socket facet inclination
   gap_margin_ratio: 2.0       # [characteristic overlaps]
   gravity_m_s2: 9.81

@@ -70,7 +70,9 @@ def make_calibration(p):
                             "analytic_parameter": a, "simulated_parameter": sim, "uncertainty": 0.0234 * sim,
                             "sensitivity_dlnF_dlnp": slope * 1.001, "simulated_force_N": F * 1.002,
                             "relative_error": 0.002, "runs": runs})
-    return {"tolerance": 0.01, "results": results}
+    return {"tolerance": 0.01, "protocol": "pulloff", "dt_fraction": 0.02, "results": results,
+            "failures": [{"law": "dmt", "target": "F_vdW2", "target_force_N": t["F_vdW2_N"],
+                          "reason": "not bracketed in 12 rounds"}]}
 
 
 @pytest.fixture(scope="module")
@@ -188,6 +190,10 @@ def test_report_has_the_calibrated_values(study, written_report):
             assert text in md, "report must give the %s %s of %s/%s: %s" % (what, text, r["law"], r["target"], text)
             assert text in page, "HTML must give %s of %s/%s" % (text, r["law"], r["target"])
     assert "F_vdW1" in md and "F_vdW2" in md
+    assert "**Not calibrated**: dmt, target F_vdW2" in md and "not bracketed in 12 rounds" in md, \
+        "a failed calibration must be reported"
+    assert "python -m analysis calibrate --runs-dir" in md and "--set simulation.dt_fraction=0.02" in md, \
+        "the command regenerating the calibration must be given"
 
 
 def test_report_embeds_every_figure(study, written_report):

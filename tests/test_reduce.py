@@ -149,6 +149,9 @@ def make_flawed_study(root):
         json.dump({"runs": [1, 2, 3], "description": "not a summary"}, fh)   # unrelated JSON
     with open(os.path.join(root, "list.json"), "w") as fh:
         json.dump([{"law": "jkr"}], fh)                                      # unrelated JSON
+    os.makedirs(os.path.join(root, ".batches"))
+    with open(os.path.join(root, ".batches", "batch-0.json"), "w") as fh:  # the runner's machinery
+        json.dump({"law": "jkr", "outcome": "pulled-off", "runs": []}, fh)
     return {
         "good": {"ok"}, "truncated": {"log-truncated"}, "nonewline": {"log-truncated"},
         "nolog": {"log-missing"}, "nested": {"ok"}, "unstable": {"ok"},
@@ -171,7 +174,8 @@ def test_every_summary_has_a_row_and_unrelated_json_is_ignored(flawed):
     root, expected, df = flawed
     assert sorted(df["run_id"]) == sorted(expected), \
         "expected rows %s, got %s" % (sorted(expected), sorted(df["run_id"]))
-    assert not df["summary_path"].str.contains("sweep_table|list").any(), "unrelated JSON must be ignored"
+    assert not df["summary_path"].str.contains("sweep_table|list|batches").any(), \
+        "unrelated JSON and hidden folders must be ignored: %s" % list(df["summary_path"])
 
 
 @pytest.mark.parametrize("run_id", ["good", "truncated", "nonewline", "nolog", "nested", "unstable",

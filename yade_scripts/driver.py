@@ -53,14 +53,15 @@ from . import laws, scene
 
 # ---------------------------------------------------------------- outcomes / exit status ----
 PULLED_OFF = "pulled-off"
+LIFTED_OFF = "lifted-off"
 PLATE_BROKE_FIRST = "plate-broke-first"
 UNSTABLE = "unstable"
 NEVER_CONTACTED = "never-contacted"
 MAX_STEPS = "max-steps"
-OUTCOMES = (PULLED_OFF, PLATE_BROKE_FIRST, UNSTABLE, NEVER_CONTACTED, MAX_STEPS)
+OUTCOMES = (PULLED_OFF, LIFTED_OFF, PLATE_BROKE_FIRST, UNSTABLE, NEVER_CONTACTED, MAX_STEPS)
 #: Exit status of pulloff.py per outcome: 0 a valid run, 3 unstable, 4 cut by max_steps.
 #: (2 is a usage error.)
-EXIT_STATUS = {PULLED_OFF: 0, PLATE_BROKE_FIRST: 0, NEVER_CONTACTED: 0, UNSTABLE: 3, MAX_STEPS: 4}
+EXIT_STATUS = {PULLED_OFF: 0, LIFTED_OFF: 0, PLATE_BROKE_FIRST: 0, NEVER_CONTACTED: 0, UNSTABLE: 3, MAX_STEPS: 4}
 
 # Phases of the plate motion (numeric: the log is all numbers).
 APPROACH, BRAKE, HOLD, RETRACT = 0, 1, 2, 3
@@ -439,6 +440,9 @@ def _resolve(p):
     c.top_nz = math.cos(math.radians(c.socket_angle)) if seed else -1.0
     c.bot_nz = math.cos(math.radians(c.socket_angle)) if seed else 1.0
     c.faces = c.socket_faces if seed else 1
+    # seed with socket_adhesion off: Hertz sockets, as a plane with a hole that only supports
+    # its particle; the lower sphere is then lifted off once the adhesion exceeds its weight.
+    c.socket_adhesion = (not seed) or p["simulation.socket_adhesion"] == "on"
     # Speeds and times (scale-free).
     c.speed = p["simulation.speed_ratio"] * c.char / c.dt_R
     c.t_ramp = p["simulation.ramp_time_ratio"] * c.dt_R
@@ -455,16 +459,19 @@ def _resolve(p):
         c.ss_dmt = laws.DMTCurve(c.ref.sphere_parameter, c.Es, c.Rs)
         c.plate_dmt = laws.DMTCurve(c.ref.plate_parameter, c.Ep, c.Rp)
         c.ss_curve_force = c.ss_dmt.curve_force
+        if not c.socket_adhesion:
+            c.plate_dmt = laws.DMTCurve(0.0, c.Ep, c.Rp)
         c.plate_adhesion_force_N = c.plate_dmt.adhesion_force
         plate_curve, plate_start = c.plate_dmt.curve_force, c.plate_dmt.branch_start()
         plate_start = max(plate_start, 1e-15 * c.R)  # DMT's adhesion acts from delta > 0 on
     else:
         c.ss = laws.make_user_contact(c.law, c.ref.sphere_parameter, c.Es, c.Rs, c.R, c.breakoff)
-        c.top = laws.make_user_contact(c.law, c.ref.plate_parameter, c.Ep, c.Rp, c.R, c.breakoff)
-        c.bottom = laws.make_user_contact(c.law, c.ref.plate_parameter, c.Ep, c.Rp, c.R, c.breakoff)
+        plate_law = c.law if c.socket_adhesion else "hertz"
+        c.top = laws.make_user_contact(plate_law, c.ref.plate_parameter, c.Ep, c.Rp, c.R, c.breakoff)
+        c.bottom = laws.make_user_contact(plate_law, c.ref.plate_parameter, c.Ep, c.Rp, c.R, c.breakoff)
         c.ss_curve_force = c.ss.curve_force
         plate_curve, plate_start = c.top.curve_force, c.top.branch_start()
-        if c.law == "hertz":
+        if plate_law == "hertz":
             plate_start = 0.0
     # Seats: the overlap at which a free sphere's plate contact balances its weight.
     c.seat_notes = []
@@ -555,6 +562,9 @@ def run(p, out_dir, run_id=None, write=True):
     run_notes = []
     was_on = False
     d_last_on = None
+    lift_step = None
+    hang_peak = -math.inf
+    lift_possible = c.protocol == "seed" and not c.socket_adhesion
     step = 0
     loop0 = time.monotonic()
     while True:
@@ -600,6 +610,22 @@ def run(p, out_dir, run_id=None, write=True):
         if ss_on:
             d_last_on = d
         was_on = ss_on
+        # -------- seed with non-adhesive sockets: the lower sphere hangs from the upper one
+        # (lifted by the retraction, or thrown up by the adhesive snap-in): what this contact
+        # now carries is the lower sphere's weight plus inertia, the quantity the paper read.
+        lifted = lift_possible and ss_on and not st.bot_on
+        if lifted:
+            if lift_step is None:
+                lift_step = step
+                run_notes.append("lower sphere lifted off its socket at step %d (phase %s)"
+                                 % (step, PHASE_NAMES[phase]))
+            if -F > hang_peak:
+                hang_peak = -F
+            if -st.d_bot > margin:
+                outcome = LIFTED_OFF
+                reason = ("the lower sphere left its non-adhesive socket (gap %.4g m) while the sphere-sphere "
+                          "contact held" % -st.d_bot)
+                break
         # -------- plate motion and outcome
         if phase == APPROACH:
             travel -= v * dt
@@ -645,7 +671,7 @@ def run(p, out_dir, run_id=None, write=True):
                     break
         else:
             if ss_on:
-                if not st.plates_on:
+                if not st.plates_on and not lifted:
                     outcome = PLATE_BROKE_FIRST
                     reason = "a plate contact carrying a sphere broke while the sphere-sphere contact held"
                     break
@@ -657,14 +683,17 @@ def run(p, out_dir, run_id=None, write=True):
             break
     loop_time = time.monotonic() - loop0
     wall = time.monotonic() - wall0
+    lift = {"lift_off_step": lift_step,
+            "hanging_peak_tensile_force_N": hang_peak if math.isfinite(hang_peak) else None,
+            "final_tensile_force_N": -st.F}
     return _finish(p, c, st, run_id, out_dir, write, outcome, reason, rows, step, peak, peak_d, peak_step,
                    peak_t, d_max, (top_tension_max, bottom_tension_max), break_overlap, phase_steps, run_notes, wall,
-                   loop_time, dt_rayleigh_yade, yade.config.version)
+                   loop_time, dt_rayleigh_yade, yade.config.version, lift)
 
 
 def _finish(p, c, st, run_id, out_dir, write, outcome, reason, rows, steps, peak, peak_d, peak_step, peak_t,
             d_max, plate_tension, break_overlap, phase_steps, run_notes, wall, loop_time, dt_rayleigh_yade,
-            version):
+            version, lift=None):
     # ============================ OUTPUT =============================
     unstable = outcome == UNSTABLE
     max_ov = d_max if math.isfinite(d_max) else None
@@ -707,6 +736,10 @@ def _finish(p, c, st, run_id, out_dir, write, outcome, reason, rows, steps, peak
         "preload_limited": (c.law == "linear" and max_ov is not None
                             and max_ov < c.ref.sphere_curve.overlap_at_force_minimum),
         "break_overlap_m": break_overlap,
+        "socket_adhesion": c.socket_adhesion if c.protocol == "seed" else None,
+        "lift_off_step": None if unstable else (lift or {}).get("lift_off_step"),
+        "hanging_peak_tensile_force_N": None if unstable else (lift or {}).get("hanging_peak_tensile_force_N"),
+        "final_tensile_force_N": None if unstable else (lift or {}).get("final_tensile_force_N"),
         "effective_radius_m": c.Rs,
         "effective_modulus_Pa": c.Es,
         "plate_effective_radius_m": c.Rp,
