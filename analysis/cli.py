@@ -380,6 +380,11 @@ def build_parser():
                    help="how to run the sweeps (default: %(default)s)")
     p.set_defaults(func=cmd_study)
 
+    # Analysis of run output: each module registers its own subcommand.
+    from . import convergence, figures, reduce, report
+    for module in (reduce, convergence, figures, report):
+        module.add_subcommand(sub)
+
     p = sub.add_parser("validate", help="validate parameter files")
     p.add_argument("files", nargs="*", metavar="FILE", help="YAML files (default: params/default.yaml)")
     p.set_defaults(func=cmd_validate)

@@ -137,9 +137,20 @@ sweeps:
     grid:
       simulation.protocol: [pulloff, seed]
       simulation.dt_fraction: [0.01, 0.02, 0.025, 0.05, 0.1, 0.2, 0.4, 0.6, 0.8, 1.0]
-  baselines:
-    description: YADE's built-in DMT and plain Hertz
-    set: {simulation.protocol: pulloff}
+  seed_lift:
+    description: "the paper's procedure with non-adhesive sockets (socket_adhesion off): what the lower sphere's weight and inertia give"
+    set: {simulation.law: jkr, simulation.protocol: seed, simulation.socket_adhesion: "off"}
     grid:
-      simulation.law: [dmt, hertz]
+      jkr.surface_energy_J_m2: [1.0e-3, 0.05, 170]
+      simulation.dt_fraction: [0.02, 0.2]
+  dmt_baseline:
+    description: YADE's built-in DMT (C++ law) as the baseline
+    set: {simulation.law: dmt, simulation.protocol: pulloff}
+    grid:
+      dmt.surface_energy_J_m2: [1.0e-3, 0.05, 1.0]
+      simulation.dt_fraction: [0.02, 0.2]
+  hertz_baseline:
+    description: "plain Hertz, no cohesion (kinematic protocol: without adhesion no plate holds a sphere)"
+    set: {simulation.law: hertz, simulation.protocol: kinematic}
+    grid:
       simulation.dt_fraction: [0.02, 0.2]

@@ -29,9 +29,19 @@ sweeps:
       linear.energy_density_J_m3: {logspace: [2.0e+5, 2.0e+6, 3]}
       simulation.dt_fraction: [0.025, 0.2]
   linear_time_step: null
-  baselines:
-    description: YADE's built-in DMT and plain Hertz (quick)
-    set: {simulation.protocol: pulloff}
+  seed_lift:
+    description: non-adhesive sockets (quick)
+    set: {simulation.law: jkr, simulation.protocol: seed, simulation.socket_adhesion: "off"}
     grid:
-      simulation.law: [dmt, hertz]
+      jkr.surface_energy_J_m2: [0.05]
+      simulation.dt_fraction: [0.2]
+  dmt_baseline:
+    description: YADE's built-in DMT (quick)
+    set: {simulation.law: dmt, simulation.protocol: pulloff}
+    grid:
+      simulation.dt_fraction: [0.2]
+  hertz_baseline:
+    description: plain Hertz (quick)
+    set: {simulation.law: hertz, simulation.protocol: kinematic}
+    grid:
       simulation.dt_fraction: [0.2]

@@ -28,7 +28,10 @@ Protocols
     pulloff    (default) lower sphere held by its plate; the upper sphere a free body carried
                by the top plate through its adhesive plate contact: dynamics included.
     seed       the paper's procedure: both spheres free, each seated in a socket (the plate's
-               "hole") of inclined facets, gravity on; the lower sphere may be lifted off.
+               "hole") of inclined facets, gravity on.  simulation.socket_adhesion on
+               (default): the sockets are adhesive and the pull-off is measured; off: Hertz
+               sockets, the lower sphere is lifted off (outcome lifted-off) and the force then
+               carried by the contact is its weight plus inertia.
     kinematic  the upper sphere moved rigidly with the top plate, no dynamics: the exactness
                reference.
 Laws (sphere-sphere and sphere-plate; the plate contacts have their own parameter, by default
@@ -43,7 +46,7 @@ Output
     <out>/<run-id>.csv (log every simulation.log_stride steps) and <out>/<run-id>.json
     (summary, with every resolved parameter), written atomically; one RESULT line on stdout.
 Exit status
-    0 valid run (pulled-off, plate-broke-first, never-contacted); 2 bad input ('Error: ...',
+    0 valid run (pulled-off, lifted-off, plate-broke-first, never-contacted); 2 bad input ('Error: ...',
     nothing written); 3 unstable (no force reported); 4 simulation.max_steps reached.
 
 The code: options.py (arguments), scene.py (MATERIAL, GEOMETRY, ENGINES), laws.py (user
