@@ -11,6 +11,8 @@ import math
 import numpy as np
 import pytest
 
+from numerics import golden_min, sampled_min
+
 from analysis import inverse
 from analysis.dmt import dmt_force
 from analysis.jkr import JKRCurve
@@ -19,32 +21,6 @@ from analysis.linear_cohesion import LinearCohesionCurve
 FORCES = [1e-9, 1.07e-6, 6.77e-6, 1e-3, 1.0]   # N
 RADII = [1e-6, 25e-6, 1e-3]                    # m
 MODULI = [1e6, 1e11]                           # Pa
-
-
-def golden_min(f, lo, hi, iters=120):
-    r = (math.sqrt(5.0) - 1.0) / 2.0
-    x1, x2 = hi - r * (hi - lo), lo + r * (hi - lo)
-    f1, f2 = f(x1), f(x2)
-    for _ in range(iters):
-        if f1 < f2:
-            hi, x2, f2 = x2, x1, f1
-            x1 = hi - r * (hi - lo)
-            f1 = f(x1)
-        else:
-            lo, x1, f1 = x1, x2, f2
-            x2 = lo + r * (hi - lo)
-            f2 = f(x2)
-    return (x1, f1) if f1 < f2 else (x2, f2)
-
-
-def sampled_min(f, lo, hi, n=4001):
-    """Minimum of f on [lo, hi]: dense sampling, golden refinement around an interior minimum."""
-    x = np.linspace(lo, hi, n)
-    y = np.array([f(v) for v in x])
-    i = int(np.argmin(y))
-    if 0 < i < n - 1:
-        return min(golden_min(f, x[i - 1], x[i + 1])[1], y[i])
-    return y[i]
 
 
 def jkr_pulloff_numerical(g, E, R):

@@ -16,6 +16,8 @@ import math
 import numpy as np
 import pytest
 
+from numerics import bisect, golden_min
+
 from analysis.jkr import BREAKOFF_CONVENTIONS, DEFAULT_BREAKOFF, JKRContact, JKRCurve
 
 GAMMAS = [1e-4, 2.87e-2, 1.0, 500.0]          # J/m2
@@ -47,44 +49,6 @@ def dF_da(a, g, E, R):
 def dd_da(a, g, E, R):
     """d/da of eq (5), by hand: 2 a / R* - sqrt(pi gamma / (E* a))."""
     return 2.0 * a / R - math.sqrt(math.pi * g / (E * a))
-
-
-def bisect(f, lo, hi):
-    """Root of f in [lo, hi] (sign change required), bisected until the bracket is one ulp."""
-    flo, fhi = f(lo), f(hi)
-    assert flo * fhi <= 0.0, "no sign change in [%r, %r]: f = %r, %r" % (lo, hi, flo, fhi)
-    if flo == 0.0:
-        return lo
-    if fhi == 0.0:
-        return hi
-    while True:
-        mid = 0.5 * (lo + hi)
-        if mid <= lo or mid >= hi:
-            return mid
-        fm = f(mid)
-        if fm == 0.0:
-            return mid
-        if (fm < 0.0) == (flo < 0.0):
-            lo, flo = mid, fm
-        else:
-            hi = mid
-
-
-def golden_min(f, lo, hi, iters=120):
-    """Golden-section minimisation of a unimodal f on [lo, hi]: (x_min, f(x_min))."""
-    r = (math.sqrt(5.0) - 1.0) / 2.0
-    x1, x2 = hi - r * (hi - lo), lo + r * (hi - lo)
-    f1, f2 = f(x1), f(x2)
-    for _ in range(iters):
-        if f1 < f2:
-            hi, x2, f2 = x2, x1, f1
-            x1 = hi - r * (hi - lo)
-            f1 = f(x1)
-        else:
-            lo, x1, f1 = x1, x2, f2
-            x2 = lo + r * (hi - lo)
-            f2 = f(x2)
-    return (x1, f1) if f1 < f2 else (x2, f2)
 
 
 class Numerics:

@@ -10,6 +10,8 @@ import math
 import numpy as np
 import pytest
 
+from numerics import bisect, golden_min
+
 from analysis.linear_cohesion import LinearCohesionCurve
 
 KS = [1e2, 1e4, 2e5, 1e7]                     # J/m3
@@ -35,38 +37,6 @@ def F_law(d, k, E, Rs, R):
 def dF_dd(d, k, E, Rs, R):
     """By hand: 2 E* sqrt(R* d) - 2 pi k R."""
     return 2.0 * E * math.sqrt(Rs * d) - 2.0 * math.pi * k * R
-
-
-def bisect(f, lo, hi):
-    flo, fhi = f(lo), f(hi)
-    assert flo * fhi <= 0.0, "no sign change in [%r, %r]" % (lo, hi)
-    while True:
-        mid = 0.5 * (lo + hi)
-        if mid <= lo or mid >= hi:
-            return mid
-        fm = f(mid)
-        if fm == 0.0:
-            return mid
-        if (fm < 0.0) == (flo < 0.0):
-            lo, flo = mid, fm
-        else:
-            hi = mid
-
-
-def golden_min(f, lo, hi, iters=120):
-    r = (math.sqrt(5.0) - 1.0) / 2.0
-    x1, x2 = hi - r * (hi - lo), lo + r * (hi - lo)
-    f1, f2 = f(x1), f(x2)
-    for _ in range(iters):
-        if f1 < f2:
-            hi, x2, f2 = x2, x1, f1
-            x1 = hi - r * (hi - lo)
-            f1 = f(x1)
-        else:
-            lo, x1, f1 = x1, x2, f2
-            x2 = lo + r * (hi - lo)
-            f2 = f(x2)
-    return (x1, f1) if f1 < f2 else (x2, f2)
 
 
 def numerics(k, E, Rs, R):
