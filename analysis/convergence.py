@@ -15,7 +15,8 @@ against the time-step fraction of the Rayleigh step (eq 11):
 :func:`summarise_convergence` turns the groups into per-law findings that test the paper's
 claims that 2 % of dt_R is needed with JKR and 2.5 % with linear cohesion.
 
-Only usable runs count (:func:`analysis.reduce.usable`: status ok, stable, pulled-off).
+Only usable runs count (:func:`analysis.reduce.usable`: status ok, stable, pulled-off, or
+lifted-off in the seed protocol).
 """
 import json
 import math
@@ -325,7 +326,7 @@ def cmd_convergence(args, out):
         out.write("\n")
         return
     if table.empty:
-        out.write("No usable runs (status ok, stable, pulled-off) in %s: nothing to converge.\n" % args.reduced)
+        out.write("No usable runs (status ok, stable, pulled-off or lifted-off) in %s: nothing to converge.\n" % args.reduced)
         return
     out.write("Time-step convergence, tolerance %g %% (force vs its value at the smallest dt)\n"
               % (100 * args.tolerance))

@@ -3,7 +3,7 @@
 Each figure function takes the reduced DataFrame (and the output folder, and what else it needs)
 and writes the figure as PNG and PDF, returning ``[png_path, pdf_path]``; when the data for a
 figure are missing it warns (:class:`FigureSkipped`) and returns ``[]``.  Only usable runs
-(status ok, stable, pulled-off) are plotted; the number left out is written in each panel.
+(status ok, stable, pulled-off or lifted-off) are plotted; the number left out is written in each panel.
 Analytic curves come from the physics modules (``jkr``, ``linear_cohesion``, ``dmt``,
 ``contact``) and the targets from ``references.target_forces``.
 

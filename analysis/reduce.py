@@ -5,6 +5,10 @@ beside it.  A summary is any ``*.json`` whose top-level object has the keys ``la
 ``outcome``; other JSON files are ignored.  A ``*.json`` that is not valid JSON at all is taken
 to be a damaged summary: it gets a row flagged ``summary-unreadable`` (nothing is dropped).
 
+Besides the fixed columns (:data:`BASE_COLUMNS`) and the ``param.<dotted key>`` columns, every
+other scalar top-level key of a summary (``outcome_reason``, ``weight_N``, ...) becomes a column of
+its own name.
+
 Every row carries a ``status``: ``ok`` or a ';'-joined list of flags (see :data:`FLAGS`), and a
 ``status_detail`` with the reasons in words.  Incomplete or inconsistent runs are flagged, never
 silently dropped; the analyses downstream (convergence, figures, calibration) pick the runs they
@@ -36,6 +40,10 @@ FLAGS = (
 STATUS_OK = "ok"
 
 OUTCOMES = ("pulled-off", "lifted-off", "plate-broke-first", "unstable", "never-contacted", "max-steps")
+#: Outcomes of a completed measurement, whose peak force the analyses use: the contact was pulled
+#: apart (``pulled-off``), or, in the seed protocol with non-adhesive sockets, the lower sphere
+#: left its socket hanging from the upper one (``lifted-off``: the force the paper read).
+COMPLETED_OUTCOMES = ("pulled-off", "lifted-off")
 PARAM_PREFIX = "param."
 
 #: Base columns of the reduced table, in order; the ``param.<dotted key>`` columns follow.
@@ -216,8 +224,8 @@ def _consistency(s, law, outcome, stable, peak, ref, rel, parameter, problems):
         problems.append("outcome unstable with a peak force %.6g N" % peak)
     if outcome == "unstable" and stable is True:
         problems.append("outcome unstable but stable is true")
-    if outcome == "pulled-off" and not has_peak:
-        problems.append("outcome pulled-off but the peak force is null")
+    if outcome in COMPLETED_OUTCOMES and not has_peak:
+        problems.append("outcome %s but the peak force is null" % outcome)
     if has_peak and (not math.isfinite(peak) or peak < 0.0):
         problems.append("peak force %r N is not a finite magnitude >= 0" % peak)
     if has_peak and _is_num(ref) and ref > 0.0:
@@ -305,9 +313,17 @@ def reduce_summary(path, data, runs_dir, error=None):
             flags |= info["flags"]
             problems += info["problems"]
     row.update(status=_join_flags(flags), status_detail="; ".join(problems))
+    # any other scalar the summary carries (outcome_reason, weight_N, ...), under its own name
+    for key, value in data.items():
+        if (key not in row and key not in _NOT_COPIED and not key.startswith(PARAM_PREFIX)
+                and (value is None or isinstance(value, (str, int, float, bool)))):
+            row[key] = value
     for key, value in pdict.items():
         row[PARAM_PREFIX + key] = value
     return row
+
+
+_NOT_COPIED = {"params", "log", "run_id"}
 
 
 # --- the table -------------------------------------------------------------------------------
@@ -329,19 +345,21 @@ def reduce_runs(runs_dir):
             r["run_id"] = os.path.splitext(r["summary_path"])[0].replace(os.sep, "/")
     df = pd.DataFrame(rows)
     param_cols = sorted(c for c in df.columns if c.startswith(PARAM_PREFIX))
-    df = df.reindex(columns=list(BASE_COLUMNS) + param_cols)
+    extra_cols = sorted(c for c in df.columns if c not in BASE_COLUMNS and not c.startswith(PARAM_PREFIX))
+    df = df.reindex(columns=list(BASE_COLUMNS) + extra_cols + param_cols)
     return df.sort_values("summary_path", kind="stable").reset_index(drop=True)
 
 
-def usable(df):
-    """Boolean mask of the runs an analysis may trust: status ok, stable, pulled-off, with a
-    finite positive peak force and a positive dt fraction."""
+def usable(df, outcomes=COMPLETED_OUTCOMES):
+    """Boolean mask of the runs an analysis may trust: status ok, stable, a completed
+    measurement (``outcomes``: pulled-off, or lifted-off in the seed protocol), with a finite
+    positive peak force and a positive dt fraction."""
     if df is None or len(df) == 0:
         return pd.Series([], dtype=bool)
     stable = df["stable"].map(lambda v: v is True or v == 1 or str(v).lower() == "true")
     peak = pd.to_numeric(df["peak_tensile_force_N"], errors="coerce")
     dt = pd.to_numeric(df["dt_fraction"], errors="coerce")
-    return ((df["status"] == STATUS_OK) & stable & (df["outcome"] == "pulled-off")
+    return ((df["status"] == STATUS_OK) & stable & df["outcome"].isin(list(outcomes))
             & (peak > 0) & (dt > 0)).fillna(False).astype(bool)
 
 
@@ -441,7 +459,7 @@ def cmd_reduce(args, out):
         json.dump(counts, out, indent=2)
         out.write("\n")
         return
-    out.write("%d runs under %s (%d usable: status ok, stable, pulled-off)\n"
+    out.write("%d runs under %s (%d usable: status ok, stable, pulled-off or lifted-off)\n"
               % (counts["runs"], args.runs_dir, counts["usable"]))
     for title, key in (("status", "by_status"), ("outcome", "by_outcome"), ("law", "by_law")):
         out.write("by %s:\n" % title)

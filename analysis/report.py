@@ -106,6 +106,14 @@ def _lower_sphere_acceleration(log):
     return np.gradient(np.gradient(z, t), t)
 
 
+def _num_or_nan(v):
+    try:
+        v = float(v)
+    except (TypeError, ValueError):
+        return math.nan
+    return v
+
+
 def seed_analysis(df, p, runs_dir=None):
     """What the ``seed`` protocol's measured force is: compared with one sphere's weight W, with
     the reference adhesion, and (from the log) with m (g + a), Newton's law of the lower sphere
@@ -127,7 +135,8 @@ def seed_analysis(df, p, runs_dir=None):
         item = {"run_id": r["run_id"], "law": r["law"], "parameter": r["parameter"],
                 "dt_fraction": r["dt_fraction"], "outcome": r["outcome"], "peak_N": peak,
                 "reference_N": ref, "peak_over_weight": peak / w,
-                "peak_over_reference": peak / ref if ref > 0 else math.nan, "newton_N": math.nan}
+                "peak_over_reference": peak / ref if ref > 0 else math.nan, "newton_N": math.nan,
+                "hanging_peak_N": _num_or_nan(r.get("hanging_peak_tensile_force_N"))}
         path = fig_mod.resolve_log_path(r, runs_dir)
         if path and os.path.isfile(path):
             try:
@@ -142,11 +151,23 @@ def seed_analysis(df, p, runs_dir=None):
                 pass
         item["peak_over_newton"] = peak / item["newton_N"] if item["newton_N"] > 0 else math.nan
         out["runs"].append(item)
-    for key in ("peak_over_weight", "peak_over_reference", "peak_over_newton"):
-        v = np.array([x[key] for x in out["runs"]], float)
-        v = v[np.isfinite(v)]
-        out["median_" + key] = float(np.median(v)) if len(v) else math.nan
+    out.update(_seed_medians(out["runs"]))
+    # by outcome: a seated lower sphere (pulled-off) and a hanging one (lifted-off) measure
+    # different things
+    out["by_outcome"] = {}
+    for outcome in sorted({x["outcome"] for x in out["runs"]}):
+        runs = [x for x in out["runs"] if x["outcome"] == outcome]
+        out["by_outcome"][outcome] = dict(_seed_medians(runs), runs=runs)
     return out
+
+
+def _seed_medians(runs):
+    med = {}
+    for key in ("peak_over_weight", "peak_over_reference", "peak_over_newton"):
+        v = np.array([x[key] for x in runs], float)
+        v = v[np.isfinite(v)]
+        med["median_" + key] = float(np.median(v)) if len(v) else math.nan
+    return med
 
 
 def seed_verdict(seed):
@@ -154,9 +175,12 @@ def seed_verdict(seed):
     rw, rr = seed.get("median_peak_over_weight", math.nan), seed.get("median_peak_over_reference", math.nan)
     if not seed.get("runs") or not np.isfinite(rw):
         return "no seed run to judge"
+    rn = seed.get("median_peak_over_newton", math.nan)
     if np.isfinite(rr) and abs(rr - 1.0) <= 0.1:
         return ("it matches the adhesion reference: the lower sphere stayed seated until the "
                 "sphere-sphere contact broke, so it is the adhesion, not the weight and inertia")
+    if np.isfinite(rn) and abs(rn - 1.0) <= 0.25:
+        return "it is what the lower sphere's weight and inertia take, m (g + a), not the adhesion"
     if rw < 10.0 and (not np.isfinite(rr) or rr < 0.5):
         return "it is the weight and inertia of the hanging lower sphere, not the adhesion"
     return "it is neither the adhesion reference nor the weight alone"
@@ -205,7 +229,8 @@ UNIT = {"surface_energy_J_m2": "J/m²", "energy_density_J_m3": "J/m³"}
 def _section_runs(df, runs_shown, reduced_shown):
     c = status_counts(df)
     out = ["## Runs", "",
-           "%d run records under `%s`; %d are usable (status ok, stable, pulled off) and are the only "
+           "%d run records under `%s`; %d are usable (status ok, stable, pulled off, or lifted off in the seed "
+           "protocol) and are the only "
            "ones the analyses count. Incomplete or inconsistent runs are kept in the table with their "
            "flags, never dropped." % (c["runs"], runs_shown or "(runs directory)", c["usable"]), ""]
     rows = []
@@ -451,19 +476,22 @@ def _section_differences(df, p, E, Rs, table, summary, seed, tolerance, demo_gam
             "until the sphere-sphere contact breaks is the measured force the adhesion. One 100 µm glass bead "
             "weighs W = %s N (m = %s kg)." % (_g(w, 3), _g(seed["mass_kg"], 3)), ""]
     if seed["runs"]:
-        out += ["In the %d `seed` runs with a measured force, the force is a median %s × W and %s × the "
-                "analytic adhesion reference%s."
-                % (len(seed["runs"]), _g(seed["median_peak_over_weight"], 3),
-                   _g(seed["median_peak_over_reference"], 3),
-                   "" if not np.isfinite(seed["median_peak_over_newton"]) else
-                   "; against m (g + a) at the peak, from the logged motion of the lower sphere, it is a "
-                   "median %s ×" % _g(seed["median_peak_over_newton"], 3)), "",
-                "In these runs " + seed_verdict(seed) + ".", ""]
+        for outcome, grp in seed["by_outcome"].items():
+            out += ["In the %d `seed` run(s) with outcome `%s`, the force is a median %s × W and %s × the "
+                    "analytic adhesion reference%s. In these runs %s."
+                    % (len(grp["runs"]), outcome, _g(grp["median_peak_over_weight"], 3),
+                       _g(grp["median_peak_over_reference"], 3),
+                       "" if not np.isfinite(grp["median_peak_over_newton"]) else
+                       "; against m (g + a) at the peak, from the logged motion of the lower sphere, it is a "
+                       "median %s ×" % _g(grp["median_peak_over_newton"], 3), seed_verdict(grp)), ""]
+        hanging = any(np.isfinite(x["hanging_peak_N"]) for x in seed["runs"])
         rows = [[x["run_id"], x["law"], _g(x["parameter"]), _pct(x["dt_fraction"]), x["outcome"],
-                 _g(x["peak_N"], 3), _g(x["reference_N"], 3), _g(x["peak_over_weight"], 3),
-                 _g(x["newton_N"], 3)] for x in seed["runs"][:MAX_LISTED_RUNS]]
-        out += [_table(["run", "law", "parameter", "step", "outcome", "measured force [N]", "reference [N]",
-                        "force / W", "m (g + a) [N]"], rows), ""]
+                 _g(x["peak_N"], 3)] + ([_g(x["hanging_peak_N"], 3)] if hanging else [])
+                + [_g(x["reference_N"], 3), _g(x["peak_over_weight"], 3), _g(x["newton_N"], 3)]
+                for x in seed["runs"][:MAX_LISTED_RUNS]]
+        out += [_table(["run", "law", "parameter", "step", "outcome", "measured force [N]"]
+                       + (["largest force while hanging [N]"] if hanging else [])
+                       + ["reference [N]", "force / W", "m (g + a) at the peak [N]"], rows), ""]
     else:
         out += ["No `seed` run with a measured force is in this data set: the comparison could not be made.", ""]
     out += ["### Time step: 2 % and 2.5 %", ""]
@@ -586,10 +614,11 @@ def build_markdown(results_dir, reduced_df, calibration, convergence, figures, p
                           {"jkr": "JKR", "linear": "linear cohesion"}[law], proto, _pct(tolerance), _pct(req),
                           _pct(f["claim_dt_fraction"]), VERDICT_WORDS.get(f["verdict"], f["verdict"])))
     if seed["runs"]:
-        md.append("- The `seed` protocol (the paper's set-up) measured a median %s × the weight of one sphere "
-                  "(W = %s N) and %s × the adhesion reference; %s." % (
-                      _g(seed["median_peak_over_weight"], 3), _g(seed["weight_N"], 3),
-                      _g(seed["median_peak_over_reference"], 3), seed_verdict(seed)))
+        for outcome, grp in seed["by_outcome"].items():
+            md.append("- The `seed` protocol (the paper's set-up), outcome `%s` (%d runs): a median %s × the "
+                      "weight of one sphere (W = %s N) and %s × the adhesion reference; %s." % (
+                          outcome, len(grp["runs"]), _g(grp["median_peak_over_weight"], 3),
+                          _g(seed["weight_N"], 3), _g(grp["median_peak_over_reference"], 3), seed_verdict(grp)))
     else:
         md.append("- A force measured while the lower sphere hangs from the upper one (the paper's set-up, "
                   "protocol `seed`) is its weight W = %s N plus inertia, not the adhesion; no `seed` run is in "

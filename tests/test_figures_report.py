@@ -225,7 +225,7 @@ def test_report_says_where_it_differs_from_the_paper(study, written_report):
     assert m and abs(float(m.group(1)) - 1.0) < 0.02 and abs(float(m.group(2)) - 2.0) < 0.05, \
         "expected simulated/F_c ~ 1 and /eq(8) ~ 2, got %s" % (m.groups() if m else None)
     # the seed runs measure about the weight (the generator sets 0.5..1 W)
-    m = re.search(r"force is a median ([0-9.e+-]+) × W", md)
+    m = re.search(r"with outcome `pulled-off`, the force is a median ([0-9.e+-]+) × W", md)
     assert m and 0.5 <= float(m.group(1)) <= 1.0, "seed force / weight should be 0.5..1, got %s" % (m and m.group(1))
     # the generator's hanging sphere does not accelerate: Newton's m (g + a) is its weight
     m = re.search(r"against m \(g \+ a\) at the peak, from the logged motion of the lower sphere, it is a median "

@@ -143,6 +143,10 @@ def make_flawed_study(root):
     write_run(os.path.join(root, "jkr"), "nopeak", parameter=0.05, dt_fraction=0.4,
               summary_changes={"peak_tensile_force_N": None, "relative_error": None})
     write_run(os.path.join(root, "lin"), "linear_ok", law="linear", parameter=2e5)
+    write_run(os.path.join(root, "seed"), "lifted", protocol="seed", parameter=0.05, outcome="lifted-off",
+              summary_changes={"outcome_reason": "the lower sphere left its socket", "hanging_peak_tensile_force_N": 1.3e-8})
+    write_run(os.path.join(root, "seed"), "lifted_nopeak", protocol="seed", parameter=0.05, outcome="lifted-off",
+              dt_fraction=0.2, summary_changes={"peak_tensile_force_N": None, "relative_error": None})
     with open(os.path.join(root, "jkr", "broken.json"), "w") as fh:
         fh.write('{"law": "jkr", "outcome": "pulled-o')                    # a summary cut short
     with open(os.path.join(root, "sweep_table.json"), "w") as fh:
@@ -157,6 +161,7 @@ def make_flawed_study(root):
         "nolog": {"log-missing"}, "nested": {"ok"}, "unstable": {"ok"},
         "unstable_with_force": {"inconsistent"}, "bad_relerr": {"inconsistent"},
         "nopeak": {"inconsistent"}, "linear_ok": {"ok"}, "broken": {"summary-unreadable"},
+        "lifted": {"ok"}, "lifted_nopeak": {"inconsistent"},
     }
 
 
@@ -179,7 +184,8 @@ def test_every_summary_has_a_row_and_unrelated_json_is_ignored(flawed):
 
 
 @pytest.mark.parametrize("run_id", ["good", "truncated", "nonewline", "nolog", "nested", "unstable",
-                                    "unstable_with_force", "bad_relerr", "nopeak", "linear_ok", "broken"])
+                                    "unstable_with_force", "bad_relerr", "nopeak", "linear_ok", "broken",
+                                    "lifted", "lifted_nopeak"])
 def test_status_flags(flawed, run_id):
     _, expected, df = flawed
     row = df[df["run_id"] == run_id].iloc[0]
@@ -224,7 +230,18 @@ def test_linear_row_parameter(flawed):
 def test_usable_selects_only_clean_pulled_off_runs(flawed):
     _, _, df = flawed
     got = sorted(df.loc[reduce.usable(df), "run_id"])
-    assert got == ["good", "linear_ok", "nested"], "expected usable good, linear_ok, nested; got %s" % got
+    assert got == ["good", "lifted", "linear_ok", "nested"], \
+        "expected usable good, lifted (seed lifted-off), linear_ok, nested; got %s" % got
+    got = sorted(df.loc[reduce.usable(df, outcomes=("pulled-off",)), "run_id"])
+    assert got == ["good", "linear_ok", "nested"], "pulled-off only: got %s" % got
+
+
+def test_other_summary_scalars_become_columns(flawed):
+    _, _, df = flawed
+    row = df[df["run_id"] == "lifted"].iloc[0]
+    assert row["outcome_reason"] == "the lower sphere left its socket", row["outcome_reason"]
+    assert row["hanging_peak_tensile_force_N"] == 1.3e-8
+    assert row["summary_run_id"] == "lifted" and "params" not in df.columns and "log" not in df.columns
 
 
 def test_details_explain_the_flags(flawed):
@@ -232,6 +249,7 @@ def test_details_explain_the_flags(flawed):
     detail = dict(zip(df["run_id"], df["status_detail"]))
     assert "relative_error 0.5" in detail["bad_relerr"], detail["bad_relerr"]
     assert "pulled-off but the peak force is null" in detail["nopeak"], detail["nopeak"]
+    assert "lifted-off but the peak force is null" in detail["lifted_nopeak"], detail["lifted_nopeak"]
     assert "outcome unstable with a peak force" in detail["unstable_with_force"], detail["unstable_with_force"]
     assert "partial last line" in detail["truncated"] and "expected about" in detail["truncated"], detail["truncated"]
     assert "does not exist" in detail["nolog"], detail["nolog"]
