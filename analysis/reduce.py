@@ -44,6 +44,10 @@ OUTCOMES = ("pulled-off", "lifted-off", "plate-broke-first", "unstable", "never-
 #: apart (``pulled-off``), or, in the seed protocol with non-adhesive sockets, the lower sphere
 #: left its socket hanging from the upper one (``lifted-off``: the force the paper read).
 COMPLETED_OUTCOMES = ("pulled-off", "lifted-off")
+#: What the figures and the convergence analysis compare with the analytic pull-off: only runs
+#: that pulled the contact apart (a lifted-off force is the lower sphere's weight and inertia;
+#: the report's seed analysis treats those on their own).
+PULLOFF_OUTCOMES = ("pulled-off",)
 PARAM_PREFIX = "param."
 
 #: Base columns of the reduced table, in order; the ``param.<dotted key>`` columns follow.
@@ -350,10 +354,10 @@ def reduce_runs(runs_dir):
     return df.sort_values("summary_path", kind="stable").reset_index(drop=True)
 
 
-def usable(df, outcomes=COMPLETED_OUTCOMES):
-    """Boolean mask of the runs an analysis may trust: status ok, stable, a completed
-    measurement (``outcomes``: pulled-off, or lifted-off in the seed protocol), with a finite
-    positive peak force and a positive dt fraction."""
+def usable(df, outcomes=PULLOFF_OUTCOMES):
+    """Boolean mask of the runs an analysis may trust: status ok, stable, an outcome in
+    ``outcomes`` (default: pulled-off; COMPLETED_OUTCOMES adds the seed protocol's lifted-off),
+    with a finite positive peak force and a positive dt fraction."""
     if df is None or len(df) == 0:
         return pd.Series([], dtype=bool)
     stable = df["stable"].map(lambda v: v is True or v == 1 or str(v).lower() == "true")

@@ -230,10 +230,10 @@ def test_linear_row_parameter(flawed):
 def test_usable_selects_only_clean_pulled_off_runs(flawed):
     _, _, df = flawed
     got = sorted(df.loc[reduce.usable(df), "run_id"])
+    assert got == ["good", "linear_ok", "nested"], "expected usable (pulled-off) good, linear_ok, nested; got %s" % got
+    got = sorted(df.loc[reduce.usable(df, outcomes=reduce.COMPLETED_OUTCOMES), "run_id"])
     assert got == ["good", "lifted", "linear_ok", "nested"], \
-        "expected usable good, lifted (seed lifted-off), linear_ok, nested; got %s" % got
-    got = sorted(df.loc[reduce.usable(df, outcomes=("pulled-off",)), "run_id"])
-    assert got == ["good", "linear_ok", "nested"], "pulled-off only: got %s" % got
+        "with lifted-off: expected good, lifted, linear_ok, nested; got %s" % got
 
 
 def test_other_summary_scalars_become_columns(flawed):
