@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # cohesive-dem-calibration: one entry point for set-up, the study and the tests.
 #
-#   ./run_all.sh                    run the whole study on the default parameters
-#   ./run_all.sh --profile quick    the CI-sized study
+#   ./run_all.sh                    run the whole study on the default parameters (into results/)
+#   ./run_all.sh --profile quick    the CI-sized study; any option of 'python3 -m analysis study'
+#                                   passes through: --results-dir DIR, --jobs N, --force, --runner
 #   ./run_all.sh test [PYTEST ARGS] run the test suite
 #   ./run_all.sh setup              only install what is missing
 #
 # Every command first installs what is missing (Debian 12: YADE and the Python packages from
 # Debian's archive, so that YADE's own interpreter /usr/bin/python3 sees them too).
-# Environment: PYTHON (default /usr/bin/python3), RESULTS_DIR (default ./results).
+# Environment: PYTHON, the interpreter (default /usr/bin/python3).
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"

@@ -11,6 +11,7 @@ import json
 import math
 import os
 import shutil
+import subprocess
 import textwrap
 
 import pytest
@@ -115,11 +116,21 @@ def test_calibration_round_trip(tmp_path):
         assert r["uncertainty"] >= 0
 
 
+def _run_all(*args):
+    proc = subprocess.run(["bash", os.path.join(params.ROOT, "run_all.sh")] + list(args), cwd=params.ROOT,
+                          capture_output=True, text=True, timeout=1500)
+    assert proc.returncode == 0, "./run_all.sh %s: exit %d\n%s\n%s" % (
+        " ".join(args), proc.returncode, proc.stdout[-3000:], proc.stderr[-3000:])
+    return proc
+
+
 def test_quick_study_end_to_end(tmp_path):
+    """./run_all.sh --profile quick, as a user runs it: every output exists and holds the values."""
     p = params.load(profile="quick")
-    out = io.StringIO()
-    log = io.StringIO()
-    where = study.run_study(p, str(tmp_path / "results"), jobs=2, stream=log, out=out)
+    results = str(tmp_path / "results")
+    _run_all("--profile", "quick", "--results-dir", results, "--jobs", "2")
+    where = study.paths(results)
+    where.update(markdown=os.path.join(results, "report.md"), html=os.path.join(results, "report.html"))
     for key in ("reduced", "convergence", "calibration", "markdown", "html"):
         assert os.path.isfile(where[key]), "study did not write %s (%s)" % (key, where[key])
     df = reduce.read_reduced(where["reduced"])
@@ -142,6 +153,5 @@ def test_quick_study_end_to_end(tmp_path):
         assert "%s.png" % name in md
     assert html.count("data:image/png;base64,") >= 6, "the HTML report must embed every figure"
     # resumable: a second study makes no new run
-    out2 = io.StringIO()
-    study.run_study(p, str(tmp_path / "results"), jobs=2, stream=io.StringIO(), out=out2)
-    assert "(0 made, %d skipped)" % n_runs in out2.getvalue(), out2.getvalue()
+    proc = _run_all("--profile", "quick", "--results-dir", results, "--jobs", "2")
+    assert "(0 made, %d skipped)" % n_runs in proc.stdout, proc.stdout
