@@ -48,7 +48,7 @@ setup() {
     echo "Installing: ${DEBIAN_PACKAGES[*]} (missing: $missing)"
     export DEBIAN_FRONTEND=noninteractive
     apt-get update -q
-    apt-get install -y -q --no-install-recommends "${DEBIAN_PACKAGES[@]}"
+    apt-get install -y -q "${DEBIAN_PACKAGES[@]}"
     missing="$(missing_packages)"
     if [ -n "$missing" ]; then
         echo "Error: still missing after apt-get install: $missing" >&2

@@ -130,12 +130,29 @@ SCHEMA = {
                                      "(overlap_ratio), or in m (overlap_m), or in N (force_N)"),
     "simulation.hold_time_ratio": Spec(float, "-", _non_negative, 0.0,
                                        "hold at the preload, in Rayleigh steps"),
-    "simulation.speed_ratio": Spec(float, "-", _positive, 1e-3,
-                                   "plate speed: characteristic overlap travelled per Rayleigh step"),
+    "simulation.tolerance": Spec(float, "-", _open_unit, 1e-6,
+                                 "requested relative accuracy of the sampled peak: sets the plate speed near "
+                                 "the force extremum (speed schedule 'auto', yade_scripts/motion.py)"),
+    "simulation.speed_ratio": Spec(float, "-", _positive, None,
+                                   "null: automatic speed schedule (fast_speed_ratio, tolerance); a number: "
+                                   "the former fixed plate speed, characteristic overlaps per Rayleigh step, "
+                                   "with ramp_time_ratio ramps and no slowing at the peak", True),
+    "simulation.fast_speed_ratio": Spec(float, "-", _positive, 0.2,
+                                        "auto schedule: plate speed away from the peak, characteristic overlaps "
+                                        "per natural time sqrt(m/k) of the contact at the preload"),
+    "simulation.ramp_natural_times": Spec(float, "-", _positive, 2.0,
+                                          "auto schedule: brake and ramp-up time, and the width of the slowing "
+                                          "near the peak (in fast-speed travel), in natural times sqrt(m/k)"),
     "simulation.ramp_time_ratio": Spec(float, "-", _non_negative, 200.0,
-                                       "smooth (smoothstep) velocity ramps of the plate, in Rayleigh steps"),
-    "simulation.initial_gap_ratio": Spec(float, "-", _positive, 0.5,
-                                         "sphere-sphere gap at the start, in characteristic overlaps"),
+                                       "fixed schedule (speed_ratio given): smoothstep velocity ramps of the "
+                                       "plate, in Rayleigh steps"),
+    "simulation.initial_gap_ratio": Spec(float, "-", _positive, 0.05,
+                                         "sphere-sphere gap at the start, in characteristic overlaps (every law's "
+                                         "force starts at overlap 0: the approach starts just short of contact)"),
+    "simulation.stop": Spec(str, "-", _choice(("break", "margin")), "break",
+                            "end of a pull-off: break, as soon as the sphere-sphere contact is lost while the "
+                            "spheres separate (no law re-forms a contact below overlap 0); margin, once the gap "
+                            "exceeds gap_margin_ratio"),
     "simulation.plate_damping_ratio": Spec(float, "-", _non_negative, 0.5,
                                            "dashpot on the plate contacts of free spheres, fraction of critical "
                                            "(Hertz stiffness at the characteristic overlap); none sphere-sphere"),

@@ -81,9 +81,13 @@ simulation:
   preload_kind: overlap_ratio # overlap_ratio | overlap_m | force_N
   preload_value: 3.0
   hold_time_ratio: 0.0        # [Rayleigh steps]
-  speed_ratio: 1.0e-3         # [characteristic overlaps per Rayleigh step]
-  ramp_time_ratio: 200.0      # [Rayleigh steps] smoothstep velocity ramps
-  initial_gap_ratio: 0.5      # [characteristic overlaps] sphere-sphere gap at the start
+  tolerance: 1.0e-6           # [-] requested relative accuracy of the sampled peak (sets the speed near it)
+  speed_ratio: null           # null: auto speed schedule; a number: fixed speed [char. overlaps per Rayleigh step]
+  fast_speed_ratio: 0.2       # [characteristic overlaps per natural time sqrt(m/k)] auto: speed away from the peak
+  ramp_natural_times: 2.0     # [natural times] auto: brake / ramp-up time and slowing width near the peak
+  ramp_time_ratio: 200.0      # [Rayleigh steps] fixed schedule only: smoothstep velocity ramps
+  initial_gap_ratio: 0.05     # [characteristic overlaps] sphere-sphere gap at the start (just short of contact)
+  stop: break                 # break (stop once the contact is lost, spheres separating) | margin (gap > gap_margin_ratio)
   plate_damping_ratio: 0.5    # [-] dashpot on the plate contacts of free spheres (fraction of critical)
   max_travel_ratio: 20.0      # [characteristic overlaps] approach travel cap
   max_overlap_ratio: 0.05     # [-] stability guard: overlap / radius

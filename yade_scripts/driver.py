@@ -49,7 +49,7 @@ from analysis import contact as _contact
 from analysis import dmt as _dmt
 from analysis import references
 
-from . import laws, scene
+from . import laws, motion, scene
 
 # ---------------------------------------------------------------- outcomes / exit status ----
 PULLED_OFF = "pulled-off"
@@ -443,9 +443,7 @@ def _resolve(p):
     # seed with socket_adhesion off: Hertz sockets, as a plane with a hole that only supports
     # its particle; the lower sphere is then lifted off once the adhesion exceeds its weight.
     c.socket_adhesion = (not seed) or p["simulation.socket_adhesion"] == "on"
-    # Speeds and times (scale-free).
-    c.speed = p["simulation.speed_ratio"] * c.char / c.dt_R
-    c.t_ramp = p["simulation.ramp_time_ratio"] * c.dt_R
+    # Times and gaps (scale-free; the plate speeds: motion.Schedule below).
     c.t_hold = p["simulation.hold_time_ratio"] * c.dt_R
     c.gap0 = p["simulation.initial_gap_ratio"] * c.char
     c.margin = p["simulation.gap_margin_ratio"] * c.char
@@ -488,6 +486,10 @@ def _resolve(p):
         return d
     c.top_seat = seat(c.protocol != "kinematic", c.top_nz)
     c.bottom_seat = seat(seed, c.bot_nz)
+    # Plate speed schedule (motion.py): auto (natural time, tolerance) or fixed (speed_ratio).
+    c.plate_curve, c.plate_start = plate_curve, plate_start
+    c.schedule = motion.Schedule(c, p)
+    c.speed, c.t_ramp = c.schedule.v_fast, c.schedule.t_ramp
     # Dashpot on plate contacts: c = 2 zeta sqrt(m k), k = Hertz tangent stiffness at char.
     k_ref = _contact.hertz_stiffness(c.char, c.Ep, c.Rp)
     c.k_ref = k_ref
