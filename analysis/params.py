@@ -133,14 +133,16 @@ SCHEMA = {
     "simulation.tolerance": Spec(float, "-", _open_unit, 1e-6,
                                  "requested relative accuracy of the sampled peak: sets the plate speed near "
                                  "the force extremum (speed schedule 'auto', yade_scripts/motion.py)"),
-    "simulation.speed_ratio": Spec(float, "-", _positive, None,
-                                   "null: automatic speed schedule (fast_speed_ratio, tolerance); a number: "
-                                   "the former fixed plate speed, characteristic overlaps per Rayleigh step, "
-                                   "with ramp_time_ratio ramps and no slowing at the peak", True),
+    "simulation.speed_schedule": Spec(str, "-", _choice(("auto", "fixed")), "auto",
+                                      "plate speed: auto (from the natural time sqrt(m/k) and the tolerance: "
+                                      "fast_speed_ratio, ramp_natural_times, tolerance) or fixed (speed_ratio, "
+                                      "ramp_time_ratio: the former constant slow speed)"),
+    "simulation.speed_ratio": Spec(float, "-", _positive, 1e-3,
+                                   "fixed schedule only: plate speed, characteristic overlaps per Rayleigh step"),
     "simulation.fast_speed_ratio": Spec(float, "-", _positive, 0.2,
                                         "auto schedule: plate speed away from the peak, characteristic overlaps "
                                         "per natural time sqrt(m/k) of the contact at the preload"),
-    "simulation.ramp_natural_times": Spec(float, "-", _positive, 2.0,
+    "simulation.ramp_natural_times": Spec(float, "-", _positive, 4.0,
                                           "auto schedule: brake and ramp-up time, and the width of the slowing "
                                           "near the peak (in fast-speed travel), in natural times sqrt(m/k)"),
     "simulation.ramp_time_ratio": Spec(float, "-", _non_negative, 200.0,
@@ -149,6 +151,10 @@ SCHEMA = {
     "simulation.initial_gap_ratio": Spec(float, "-", _positive, 0.05,
                                          "sphere-sphere gap at the start, in characteristic overlaps (every law's "
                                          "force starts at overlap 0: the approach starts just short of contact)"),
+    "simulation.linear_stability_guard": Spec(str, "-", _choice(("on", "off")), "on",
+                                              "on: a time step above the linearised leapfrog limit at the preload "
+                                              "stiffness (analysis.stability) flags the run unstable before it "
+                                              "starts; off: only the run-time guard (overlap, energy, NaN)"),
     "simulation.stop": Spec(str, "-", _choice(("break", "margin")), "break",
                             "end of a pull-off: break, as soon as the sphere-sphere contact is lost while the "
                             "spheres separate (no law re-forms a contact below overlap 0); margin, once the gap "
@@ -177,7 +183,8 @@ SCHEMA = {
     "simulation.gravity_m_s2": Spec(float, "m/s2", _non_negative, 9.81, "gravity magnitude"),
     "simulation.gravity": Spec(str, "-", _choice(("auto", "on", "off")), "auto",
                                "gravity: auto (on when weight >= 1e-3 of the reference force, or seed), on, off"),
-    "simulation.log_stride": Spec(int, "-", _at_least_one, 10, "write every n-th step to the CSV log"),
+    "simulation.log_stride": Spec(int, "-", _at_least_one, 1, "write every n-th step to the CSV log (the peak is "
+                                 "tracked at every step whatever the stride)"),
     "simulation.max_steps": Spec(int, "-", _at_least_one, 2_000_000, "hard cap on time steps"),
 }
 

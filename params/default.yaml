@@ -82,11 +82,13 @@ simulation:
   preload_value: 3.0
   hold_time_ratio: 0.0        # [Rayleigh steps]
   tolerance: 1.0e-6           # [-] requested relative accuracy of the sampled peak (sets the speed near it)
-  speed_ratio: null           # null: auto speed schedule; a number: fixed speed [char. overlaps per Rayleigh step]
+  speed_schedule: auto        # auto (natural time + tolerance) | fixed (speed_ratio, ramp_time_ratio: the former)
+  speed_ratio: 1.0e-3         # [characteristic overlaps per Rayleigh step] fixed schedule only
   fast_speed_ratio: 0.2       # [characteristic overlaps per natural time sqrt(m/k)] auto: speed away from the peak
-  ramp_natural_times: 2.0     # [natural times] auto: brake / ramp-up time and slowing width near the peak
+  ramp_natural_times: 4.0     # [natural times] auto: brake / ramp-up time and slowing width near the peak
   ramp_time_ratio: 200.0      # [Rayleigh steps] fixed schedule only: smoothstep velocity ramps
   initial_gap_ratio: 0.05     # [characteristic overlaps] sphere-sphere gap at the start (just short of contact)
+  linear_stability_guard: "on" # on: dt above the linearised limit at the preload -> unstable (not run) | off
   stop: break                 # break (stop once the contact is lost, spheres separating) | margin (gap > gap_margin_ratio)
   plate_damping_ratio: 0.5    # [-] dashpot on the plate contacts of free spheres (fraction of critical)
   max_travel_ratio: 20.0      # [characteristic overlaps] approach travel cap
@@ -98,7 +100,7 @@ simulation:
   gap_margin_ratio: 2.0       # [characteristic overlaps]
   gravity_m_s2: 9.81
   gravity: auto               # auto | on | off
-  log_stride: 10
+  log_stride: 1               # write every step to the CSV log (the peak is tracked at every step regardless)
   max_steps: 2000000
 
 # Sweeps of the study (python -m analysis sweep lists their runs).  Runs shared by two sweeps

@@ -72,9 +72,9 @@ def _cases():
     cases["dmt_g0.2_R1e-4_pulloff"] = {"simulation.law": "dmt", "dmt.surface_energy_J_m2": 0.2,
                                        "particle.radius_m": 100e-6}
     cases["hertz_kinematic"] = {"simulation.law": "hertz", "simulation.protocol": "kinematic"}
-    cases["jkr_stride1000"] = {"simulation.log_stride": 1000}
+    cases["jkr_stride100"] = {"simulation.log_stride": 100}
     cases["jkr_weak_plate"] = {"jkr.plate_surface_energy_J_m2": 0.01}
-    cases["jkr_max_steps"] = {"simulation.max_steps": 500}
+    cases["jkr_max_steps"] = {"simulation.max_steps": 100}
     return cases
 
 
@@ -299,12 +299,12 @@ def test_linear_log_matches_curve_point_by_point(batch, case):
 
 
 def test_peak_is_tracked_at_every_step(batch):
-    s = batch["jkr_stride1000"]
-    log = _log(batch, "jkr_stride1000")
+    s = batch["jkr_stride100"]
+    log = _log(batch, "jkr_stride100")
     expected = 3.0 * math.pi * 0.05 * (R0 / 2.0)
-    _check_peak(s, expected, "log_stride 1000")
+    _check_peak(s, expected, "log_stride 100")
     assert s["peak_tensile_force_N"] >= np.max(-log["normal_force_N"]), "peak below a logged force"
-    assert len(log["step"]) <= s["steps"] // 1000 + 1
+    assert len(log["step"]) <= s["steps"] // 100 + 1
     # The logged rows miss the force minimum; the every-step tracking does not.
     logged = np.max(-log["normal_force_N"])
     assert logged < s["peak_tensile_force_N"]
@@ -320,7 +320,7 @@ def test_plate_contact_breaking_first_is_reported(batch):
 
 def test_max_steps_cap(batch):
     s = batch["jkr_max_steps"]
-    assert s["outcome"] == "max-steps" and s["steps"] == 500, "expected outcome max-steps after 500 steps"
+    assert s["outcome"] == "max-steps" and s["steps"] == 100, "expected outcome max-steps after 100 steps"
     assert s["exit_status"] == 4
 
 

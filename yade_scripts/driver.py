@@ -17,13 +17,15 @@ The loop, every step
    only logged ones), the largest overlap, the contact states; run the stability guard; advance
    the plate's velocity profile; decide the outcome and stop as soon as it is known.
 
-Plate motion (scale-free: the speed is ``speed_ratio`` characteristic overlaps per Rayleigh
-step, so a run takes the same number of steps for any gamma, k, R, E at a given dt fraction):
-start at rest with the spheres ``initial_gap_ratio`` characteristic overlaps apart; smooth
-velocity ramp (smoothstep over ``ramp_time_ratio`` Rayleigh steps) down to the approach speed;
-brake smoothly so as to stop at the preload (the brake is started early by the measured rate
-times half the ramp time, so the preload overlap is met within about one step in 'kinematic');
-hold; ramp up to the same speed outwards until the outcome is known.
+Plate motion (motion.py).  ``simulation.speed_schedule: auto`` (default): the plate speed is set
+by the contact's natural time tau = sqrt(m/k) at the preload (fast: ``fast_speed_ratio``
+characteristic overlaps per tau) and, near the overlap of the peak, by ``simulation.tolerance``
+(slow enough that a time step samples the force within the tolerance of its extremum); the
+approach starts at speed just short of contact (``initial_gap_ratio``), brakes smoothly onto the
+preload (exactly in 'kinematic'), ramps up outwards over ``ramp_natural_times`` tau.  ``fixed``:
+the former one slow speed, ``speed_ratio`` characteristic overlaps per Rayleigh step, from rest,
+with ``ramp_time_ratio`` ramps.  The run stops as soon as its outcome is known
+(``simulation.stop: break``: the pull-off once the contact is lost while the spheres separate).
 
 Dynamics and damping: the sphere-sphere contact is exactly the law (no damping in it), and the
 peak is taken from that contact's own force, so no damping biases it.  A free sphere (pulloff:
@@ -34,7 +36,9 @@ characteristic overlap: it kills the ringing excited by the snap-in so that the 
 crosses the force minimum quasi-statically.  NewtonIntegrator's (Cundall) damping is 0: it
 would bias the force balance of an accelerating sphere.
 
-Stability guard (outcome ``unstable``, no force reported): a non-finite value, an overlap above
+Stability guard (outcome ``unstable``, no force reported): before the run, a time step above
+the linearised leapfrog limit at the preload stiffness (analysis.stability; off with
+``simulation.linear_stability_guard``); during it, a non-finite value, an overlap above
 ``max_overlap_ratio`` R (raised to 10x the overlaps the run means to reach, at most R), a sphere more than one radius away from its plate or from the other
 sphere (it left the gap), or a kinetic energy above ``ke_blowup_ratio`` times the energy scale
 (reference force x characteristic overlap + kinetic energy of the moving plate's speed).
@@ -504,14 +508,20 @@ def _resolve(p):
     # reach (a large gamma / small E law legitimately overlaps more), and never above R.
     expected = max(c.char, c.target_overlap or 0.0, c.top_seat, c.bottom_seat)
     c.overlap_limit = min(c.R, max(p["simulation.max_overlap_ratio"] * c.R, 10.0 * expected))
+    # Linearised stability limit of the leapfrog (with the plate dashpot) at the preload stiffness.
+    c.linear = motion.stability.linearised_limits(c.mass, c.schedule.states, c.damping_c,
+                                                  kinematic=c.protocol == "kinematic")
+    c.dt_crit = c.linear["preload"]["dt_crit_s"]
+    c.linear_guard = p["simulation.linear_stability_guard"] == "on"
     return c
 
 
-def run(p, out_dir, run_id=None, write=True):
+def run(p, out_dir, run_id=None, write=True, scene_hook=None):
     """Run the pull-off of resolved parameters ``p``; write the log and summary under ``out_dir``.
 
     Returns the summary dict (also written as ``<out_dir>/<run_id>.json`` beside
-    ``<run_id>.csv``).  ``run_id`` defaults to :func:`default_run_id`.
+    ``<run_id>.csv``).  ``run_id`` defaults to :func:`default_run_id`.  ``scene_hook(scene)``,
+    if given, is called right after the scene is built (the benchmark adds engines with it).
     """
     import yade
     import yade.config
@@ -528,6 +538,8 @@ def run(p, out_dir, run_id=None, write=True):
                            dmt_gamma=c.ref.sphere_parameter if c.law == "dmt" else None)
     sc = scene.build(spec)   # MATERIAL, GEOMETRY, ENGINES: see scene.py
     c.sc = sc
+    if scene_hook is not None:
+        scene_hook(sc)
     if abs(sc.top_contact.nz - c.top_nz) > 1e-12 or abs(sc.bottom_contact.nz - c.bot_nz) > 1e-12:
         raise RuntimeError("scene geometry disagrees with the driver's plate normals")
     dt_rayleigh_yade = float(yade.utils.RayleighWaveTimeStep())
@@ -539,6 +551,10 @@ def run(p, out_dir, run_id=None, write=True):
         if c.protocol == "seed":
             c.bottom.seat(c.bottom_seat)
         st = {"kinematic": _UserKinematic, "pulloff": _UserPulloff, "seed": _UserSeed}[c.protocol](c)
+    sched = c.schedule
+    if sched.start_velocity and c.protocol != "kinematic":
+        # auto schedule: the approach starts at speed, the free upper sphere moving with its plate
+        yade.O.bodies[sc.upper].state.vel = (0.0, 0.0, sched.start_velocity)
     # ============================ RUN ================================
     stride = p["simulation.log_stride"]
     max_steps = p["simulation.max_steps"]
@@ -567,17 +583,27 @@ def run(p, out_dir, run_id=None, write=True):
     lift_step = None
     hang_peak = -math.inf
     lift_possible = c.protocol == "seed" and not c.socket_adhesion
+    vel_approach, vel_brake, vel_retract = sched.approach, sched.brake, sched.retract
+    t_brake = t_ramp
+    stop_at_break = p["simulation.stop"] == "break"
+    d = d_prev = -c.gap0
+    peak_inc, peak_open = None, False
     step = 0
+    if c.linear_guard and c.dt_crit is not None and c.dt > c.dt_crit:
+        outcome, reason = UNSTABLE, ("time step %.4g s (%.3g dt_R) above the linearised stability limit %.4g s "
+                                     "(%.3g dt_R) of the leapfrog at the preload stiffness: not run "
+                                     "(simulation.linear_stability_guard)"
+                                     % (c.dt, c.dt / c.dt_R, c.dt_crit, c.dt_crit / c.dt_R))
     loop0 = time.monotonic()
-    while True:
-        if phase == APPROACH:
-            v = -speed * (_smoothstep(t_ph / t_ramp) if t_ramp > 0 else 1.0)
+    while outcome is None:
+        if phase == RETRACT:
+            v = vel_retract(t_ph, d)
+        elif phase == APPROACH:
+            v = vel_approach(t_ph, d)
         elif phase == BRAKE:
-            v = v_brake * (1.0 - (_smoothstep(t_ph / t_ramp) if t_ramp > 0 else 1.0))
-        elif phase == HOLD:
-            v = 0.0
+            v = vel_brake(t_ph)
         else:
-            v = speed * (_smoothstep(t_ph / t_ramp) if t_ramp > 0 else 1.0)
+            v = 0.0
         want = step % stride == 0
         d, F = st.advance(v, want)
         if want:
@@ -598,6 +624,13 @@ def run(p, out_dir, run_id=None, write=True):
         # -------- peak tracking, every step
         if -F > peak:
             peak, peak_d, peak_step, peak_t = -F, d, step - 1, (step - 1) * dt
+            peak_inc, peak_open = abs(d - d_prev), True
+        elif peak_open:
+            # overlap increments on both sides of the peak sample: its sampling error bound
+            peak_open = False
+            if abs(d - peak_d) > peak_inc:
+                peak_inc = abs(d - peak_d)
+        d_prev = d
         if d > d_max:
             d_max = d
         if -st.F_top > top_tension_max:
@@ -650,6 +683,8 @@ def run(p, out_dir, run_id=None, write=True):
                     q_pred = d + rate * half_ramp
                 if q_pred >= q_target:
                     phase, t_ph, v_brake = BRAKE, 0.0, v
+                    t_brake = (sched.start_brake(v) if use_force else
+                               sched.start_brake(v, q_target - d - rate * dt, rate))
                     phase_steps["brake"] = step
             if phase == APPROACH and travel > c.travel_cap:
                 if not ever:
@@ -659,9 +694,10 @@ def run(p, out_dir, run_id=None, write=True):
                 run_notes.append("preload not reached within the approach travel cap %.4g m (step %d): braked there"
                                  % (c.travel_cap, step))
                 phase, t_ph, v_brake = BRAKE, 0.0, v
+                t_brake = sched.start_brake(v)
                 phase_steps["brake"] = step
         elif phase == BRAKE:
-            if t_ph >= t_ramp:
+            if t_ph >= t_brake - 0.5 * dt:
                 phase, t_ph = HOLD, 0.0
                 phase_steps["hold"] = step
         elif phase == HOLD:
@@ -677,13 +713,17 @@ def run(p, out_dir, run_id=None, write=True):
                     outcome = PLATE_BROKE_FIRST
                     reason = "a plate contact carrying a sphere broke while the sphere-sphere contact held"
                     break
-            elif -d > margin:
-                outcome, reason = PULLED_OFF, "contact broken and gap %.4g m above the margin %.4g m" % (-d, margin)
+            elif -d > margin or (stop_at_break and break_overlap is not None and d < break_overlap):
+                outcome = PULLED_OFF
+                reason = ("contact broken and gap %.4g m above the margin %.4g m" % (-d, margin) if -d > margin else
+                          "contact lost at overlap %.4g m, the spheres separating (no law re-forms a contact below "
+                          "overlap 0)" % break_overlap)
                 break
         if step >= max_steps:
             outcome, reason = MAX_STEPS, "simulation.max_steps = %d reached in phase %s" % (max_steps, PHASE_NAMES[phase])
             break
     loop_time = time.monotonic() - loop0
+    c.peak_increment = peak_inc
     wall = time.monotonic() - wall0
     lift = {"lift_off_step": lift_step,
             "hanging_peak_tensile_force_N": hang_peak if math.isfinite(hang_peak) else None,
@@ -794,6 +834,13 @@ def _finish(p, c, st, run_id, out_dir, write, outcome, reason, rows, steps, peak
         "log": log_name,
         "log_columns": LOG_COLUMN_DOC,
     }
+    summary.update(c.schedule.describe())
+    summary["linearised_dt_crit_s"] = {k: v["dt_crit_s"] for k, v in c.linear.items()}
+    summary["linearised_dt_crit_fraction"] = None if c.dt_crit is None else c.dt_crit / c.dt_R
+    inc = getattr(c, "peak_increment", None) if peak_out is not None else None
+    summary["peak_overlap_increment_m"] = inc
+    summary["peak_sampling_error_bound"] = motion.stability.sampling_error_bound(
+        inc, c.schedule.shape, c.char, c.schedule.kappa) if inc is not None else None
     if pname is not None:
         summary[pname] = c.ref.sphere_parameter
     summary = _json_clean(summary)

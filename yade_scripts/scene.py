@@ -6,10 +6,11 @@ process can build and run many scenes.
 
 Geometry
 --------
-- Flat plates (protocols ``pulloff``, ``kinematic``): each plate is one large equilateral
-  triangle split into four facets; the central (inverted) facet has its incentre on the axis
-  and an in-radius of 2 R, so a sphere on the axis touches that facet only and never an edge
-  (two facets sharing an edge under the sphere would give two contacts).
+- Flat plates (protocols ``pulloff``, ``kinematic``): each plate is one equilateral facet with
+  its incentre on the axis and an in-radius of 2 R, so a sphere on the axis touches it far from
+  any edge.  ``FLAT_PLATE_FACETS = 4`` instead builds the former plate: a large triangle split
+  into four facets with that one in the centre (the other three are never touched; the
+  benchmark measures what they cost: bodies that NewtonIntegrator and TranslationEngine visit).
 - Plates with a socket (protocol ``seed``, the paper's "plane with a central hole"): a flat
   ring of facets with a hexagonal hole (its edges 1.21 R from the axis) at the level of the
   seated sphere's centre, and a socket of ``socket_faces`` inclined facets
@@ -51,6 +52,8 @@ from yade.wrapper import (Bo1_Facet_Aabb, Bo1_Sphere_Aabb, ForceResetter, FrictM
 # ---------------------------------------------------------------- GEOMETRY constants --------
 #: in-radius of the central facet of a flat plate, in sphere radii (> 1: no edge under a sphere)
 PLATE_CENTRAL_INRADIUS = 2.0
+#: facets per flat plate: 1 (lean: the one a sphere touches) or 4 (that one inside a larger triangle)
+FLAT_PLATE_FACETS = 1
 #: seed sockets: hole radius of the flat ring, ring outer radius, face in-radius (sphere radii)
 RING_HOLE_RADIUS = 1.4   # hexagonal hole: its edges are 1.4 cos(30 deg) = 1.21 R from the axis
 RING_OUTER_RADIUS = 4.0
@@ -143,11 +146,12 @@ def _triangle(center, e1, e2, inradius, apex_angle_deg):
 
 
 def _flat_plate(z, R, mat):
-    """Four facets in the plane z: a big triangle split at its edge midpoints (see module doc)."""
+    """FLAT_PLATE_FACETS facets in the plane z: the central one (in-radius 2R) alone, or inside a
+    big triangle split at its edge midpoints (see module doc)."""
     r_in = PLATE_CENTRAL_INRADIUS * R
     big = _triangle((0.0, 0.0, z), (1, 0, 0), (0, 1, 0), 2.0 * r_in, 90.0)
     mids = [tuple(0.5 * (big[i][k] + big[(i + 1) % 3][k]) for k in range(3)) for i in range(3)]
-    tris = [mids] + [[big[i], mids[i], mids[(i - 1) % 3]] for i in range(3)]
+    tris = [mids] + ([[big[i], mids[i], mids[(i - 1) % 3]] for i in range(3)] if FLAT_PLATE_FACETS > 1 else [])
     ids = [O.bodies.append(utils.facet(t, material=mat, fixed=True, wire=False)) for t in tris]
     return ids, ids[0], [tris[0]]
 
