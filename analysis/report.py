@@ -569,8 +569,24 @@ def _section_reproduce(results_dir, reduced_shown, runs_shown, cal_shown, fig_di
     return out
 
 
+def _section_extra(paths):
+    """Sections written by other steps (e.g. the stability map of bench/stability_map.py):
+    each file's Markdown is included as it is, under its own heading."""
+    out = []
+    for title, path, command in paths or ():
+        try:
+            with open(path) as fh:
+                text = fh.read().strip()
+        except OSError:
+            continue
+        out += ["## %s" % title, "", text, ""]
+        if command:
+            out += ["Regenerate: `%s`" % command, ""]
+    return out
+
+
 def build_markdown(results_dir, reduced_df, calibration, convergence, figures, params, reduced_path=None,
-                   runs_dir=None, calibration_path=None, tolerance=None):
+                   runs_dir=None, calibration_path=None, tolerance=None, extra_sections=None):
     """The report as Markdown text (see :func:`write_report`)."""
     if params is None:
         params = params_mod.load()
@@ -631,6 +647,7 @@ def build_markdown(results_dir, reduced_df, calibration, convergence, figures, p
     md += _section_convergence(table, summary, tolerance, reduced_shown)
     md += _section_differences(df, p, E, Rs, table, summary, seed, tolerance, params["jkr.surface_energy_J_m2"])
     md += _section_figures(figures or {}, results_dir, reduced_shown, cal_shown, runs_shown)
+    md += _section_extra(extra_sections)
     md += _section_reproduce(results_dir, reduced_shown, runs_shown, cal_shown, fig_dir_shown, tolerance)
     return "\n".join(md)
 
@@ -761,7 +778,7 @@ def markdown_to_html(md, base_dir=".", title="Report"):
 
 
 def write_report(results_dir, reduced_df, calibration, convergence, figures, params, reduced_path=None,
-                 runs_dir=None, calibration_path=None, tolerance=None):
+                 runs_dir=None, calibration_path=None, tolerance=None, extra_sections=None):
     """Write ``<results_dir>/report.md`` and the self-contained ``report.html`` (atomically).
 
     ``reduced_df``: the reduced table; ``calibration``: the calibration dict (or its JSON path, or
@@ -769,14 +786,16 @@ def write_report(results_dir, reduced_df, calibration, convergence, figures, par
     ``table``/``summary``/``tolerance``; ``figures``: {name: [png, pdf]} from
     :func:`analysis.figures.make_all_figures`; ``params``: the resolved :class:`Params` (for the
     provenance table; None loads ``params/default.yaml``).  The optional paths are only used to
-    print the regenerating commands.  Returns {"markdown": path, "html": path}.
+    print the regenerating commands.  ``extra_sections``: (title, markdown path, command) triples
+    included before the reproduction section (their images relative to ``results_dir``).
+    Returns {"markdown": path, "html": path}.
     """
     if reduced_df is None:
         raise ValueError("write_report needs the reduced table")
     if calibration_path is None and isinstance(calibration, (str, os.PathLike)):
         calibration_path = str(calibration)
     md = build_markdown(results_dir, reduced_df, calibration, convergence, figures, params,
-                        reduced_path, runs_dir, calibration_path, tolerance)
+                        reduced_path, runs_dir, calibration_path, tolerance, extra_sections)
     os.makedirs(results_dir, exist_ok=True)
     md_path = os.path.join(results_dir, REPORT_MD)
     html_path = os.path.join(results_dir, REPORT_HTML)

@@ -11,6 +11,7 @@ summary exists (from the same parameters) are skipped.
 """
 import json
 import os
+import subprocess
 import sys
 import time
 
@@ -27,6 +28,25 @@ def paths(results_dir):
         "calibration": os.path.join(results_dir, "calibration.json"),
         "figures": os.path.join(results_dir, "figures"),
     }
+
+
+STABILITY_SCRIPT = os.path.join(runner.ROOT, "bench", "stability_map.py")
+
+
+def stability_map(results_dir, quick=False, force=False, stream=sys.stderr):
+    """Run the stability map (bench/stability_map.py, YADE) into ``results_dir`` unless its
+    findings are there already; returns the path of its Markdown fragment (None on failure)."""
+    md = os.path.join(results_dir, "stability.md")
+    if os.path.isfile(md) and os.path.isfile(os.path.join(results_dir, "stability_map.csv")) and not force:
+        stream.write("  %s exists: kept (--force redoes it)\n" % md)
+        return md
+    cmd = [sys.executable, STABILITY_SCRIPT, "--out", results_dir] + (["--quick"] if quick else [])
+    proc = subprocess.run(cmd, cwd=runner.ROOT, capture_output=True, text=True)
+    if proc.returncode != 0 or not os.path.isfile(md):
+        stream.write("  stability map failed (exit %d): %s\n" % (proc.returncode, proc.stderr.strip()[-500:]))
+        return None
+    stream.write("  %s\n" % md)
+    return md
 
 
 def run_study(p, results_dir, jobs=None, force=False, runner_mode="inprocess", stream=sys.stderr,
@@ -76,10 +96,18 @@ def run_study(p, results_dir, jobs=None, force=False, runner_mode="inprocess", s
                                     tolerance=tolerance)
     stream.write("  %d figures in %s\n" % (sum(1 for v in figs.values() if v), where["figures"]))
 
+    step("stability stress test (bench/stability_map.py%s)" % (" --quick" if p.profile == "quick" else ""))
+    extra = []
+    stab_md = stability_map(results_dir, quick=p.profile == "quick", force=force, stream=stream)
+    if stab_md:
+        extra.append(("Numerical stability", stab_md, "python3 bench/stability_map.py%s --out %s"
+                      % (" --quick" if p.profile == "quick" else "", results_dir)))
+
     step("report")
     written = report.write_report(results_dir, df, cal, {"table": table, "summary": summary, "tolerance": tolerance},
                                   figs, p, reduced_path=where["reduced"], runs_dir=where["runs"],
-                                  calibration_path=where["calibration"], tolerance=tolerance)
+                                  calibration_path=where["calibration"], tolerance=tolerance,
+                                  extra_sections=extra)
     total = time.monotonic() - t0
     out.write("Study done in %.1f s: %d runs (%d made, %d skipped), report %s\n"
               % (total, len(runs), len(results), skipped, written["markdown"]))
