@@ -229,9 +229,9 @@ UNIT = {"surface_energy_J_m2": "J/m²", "energy_density_J_m3": "J/m³"}
 def _section_runs(df, runs_shown, reduced_shown):
     c = status_counts(df)
     out = ["## Runs", "",
-           "%d run records under `%s`; %d are usable (status ok, stable, pulled off, or lifted off in the seed "
-           "protocol) and are the only "
-           "ones the analyses count. Incomplete or inconsistent runs are kept in the table with their "
+           "%d run records under `%s`; %d are usable (status ok, stable, pulled off with a positive force) "
+           "and are the only ones the figures and the convergence analysis count (the seed analysis below also "
+           "reads the `lifted-off` runs). Incomplete or inconsistent runs are kept in the table with their "
            "flags, never dropped." % (c["runs"], runs_shown or "(runs directory)", c["usable"]), ""]
     rows = []
     g = df.assign(_usable=usable(df)).groupby([df["law"].fillna("?"), df["protocol"].fillna("?")])
