@@ -106,14 +106,6 @@ NOTES = [
 ]
 
 
-def _smoothstep(x):
-    if x >= 1.0:
-        return 1.0
-    if x <= 0.0:
-        return 0.0
-    return x * x * (3.0 - 2.0 * x)
-
-
 # ---------------------------------------------------------------- run id / file names -------
 def _fmt(v):
     return ("%.6g" % v) if isinstance(v, float) else str(v)
@@ -482,7 +474,7 @@ def _resolve(p):
         if not free:
             return 0.0
         target = c.weight / (c.faces * nz)   # per face, signed normal force
-        d = laws.equilibrium_overlap(plate_curve, plate_start, target, c.char)
+        d = motion.stability.equilibrium_overlap(plate_curve, plate_start, target, c.char, 1e-13)
         if d is None:
             c.seat_notes.append("no plate-contact equilibrium under the weight: the sphere starts "
                                 "touching its plate (overlap 0) and is not held by it")

@@ -119,36 +119,3 @@ def make_user_contact(law, parameter, E_eff, R_eff, R_particle, breakoff):
     if law == "hertz":
         return HertzUserContact(E_eff, R_eff)
     raise ValueError("no user law %r (user laws: jkr, linear, hertz)" % law)
-
-
-def equilibrium_overlap(curve_force, branch_start_m, target_force_N, scale_m, rtol=1e-13):
-    """Overlap on the rising branch where ``curve_force(delta) == target_force_N``  [m].
-
-    The branch starts at ``branch_start_m`` (where the curve is smallest: JKR's delta_F,
-    linear cohesion's delta*, 0 for Hertz/DMT) and rises without bound.  Bisection on the
-    analytic curve itself, so the seat is an equilibrium of the very law the run uses.
-    Returns None when the branch cannot supply ``target_force_N`` (e.g. Hertz asked for a
-    tensile force).  ``scale_m`` (> 0) sets the first bracket.
-    """
-    lo = branch_start_m
-    if curve_force(lo) > target_force_N:
-        return None
-    step = max(scale_m, abs(lo), 1e-300)
-    hi = lo + step
-    for _ in range(200):
-        if curve_force(hi) >= target_force_N:
-            break
-        lo, step = hi, 2.0 * step
-        hi = lo + step
-    else:
-        return None
-    for _ in range(300):
-        mid = 0.5 * (lo + hi)
-        if curve_force(mid) < target_force_N:
-            lo = mid
-        else:
-            hi = mid
-        if hi - lo <= rtol * max(abs(hi), scale_m):
-            break
-    return 0.5 * (lo + hi)
-
