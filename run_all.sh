@@ -17,6 +17,8 @@ cd "$ROOT"
 PYTHON="${PYTHON:-/usr/bin/python3}"
 export PYTHONPATH="$ROOT${PYTHONPATH:+:$PYTHONPATH}"
 export MPLBACKEND=Agg
+# YADE adds an active virtual environment's site-packages to Debian's interpreter: not wanted.
+unset VIRTUAL_ENV
 
 DEBIAN_PACKAGES=(yade python3-numpy python3-yaml python3-pandas python3-matplotlib python3-pytest)
 

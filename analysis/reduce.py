@@ -351,7 +351,19 @@ def reduce_runs(runs_dir):
     param_cols = sorted(c for c in df.columns if c.startswith(PARAM_PREFIX))
     extra_cols = sorted(c for c in df.columns if c not in BASE_COLUMNS and not c.startswith(PARAM_PREFIX))
     df = df.reindex(columns=list(BASE_COLUMNS) + extra_cols + param_cols)
+    _none_for_missing(df)
     return df.sort_values("summary_path", kind="stable").reset_index(drop=True)
+
+
+_TEXT_COLUMNS = ("breakoff", "law", "protocol", "outcome", "parameter_name")
+
+
+def _none_for_missing(df):
+    """Missing text cells as None, not NaN (object dtype: pandas >= 3 would make str columns
+    that turn None back into NaN)."""
+    for c in _TEXT_COLUMNS:
+        col = df[c].astype(object)
+        df[c] = col.where(col.notna(), None)
 
 
 def usable(df, outcomes=PULLOFF_OUTCOMES):
@@ -409,8 +421,7 @@ def read_reduced(path):
         return True if s in ("true", "1", "1.0") else False if s in ("false", "0", "0.0") else None
     df["stable"] = df["stable"].map(to_bool).astype(object)
     df["status"] = df["status"].fillna("").astype(str)
-    for c in ("breakoff", "law", "protocol", "outcome", "parameter_name"):
-        df[c] = df[c].where(df[c].notna(), None)
+    _none_for_missing(df)
     return df
 
 

@@ -75,6 +75,15 @@ def yade_available():
     return shutil.which(YADE) is not None
 
 
+def yade_env():
+    """The environment for a YADE subprocess: one OpenMP thread (this scene is slower with more),
+    and no VIRTUAL_ENV, because YADE adds an active virtual environment's site-packages to its
+    Debian interpreter, whose numpy they may not match."""
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    env.pop("VIRTUAL_ENV", None)
+    return env
+
+
 def default_jobs():
     return max(1, os.cpu_count() or 1)
 
@@ -148,7 +157,7 @@ def run_inprocess(p, todo, runs_dir, jobs=None, stream=sys.stderr, total=None, s
         cmd = [YADE, "-n", "-x", BATCH_SCRIPT, path, runs_dir]
         log = open(os.path.join(batch_dir, "batch-%d.log" % i), "w")
         proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=log, text=True, cwd=ROOT,
-                                env=dict(os.environ, OMP_NUM_THREADS="1"))
+                                env=yade_env())
         procs.append((proc, log))
         threading.Thread(target=_reader, args=(proc, q, i), daemon=True).start()
     results, running, bad_exits = [], len(procs), []
@@ -187,7 +196,7 @@ def run_yade_batch(p, todo, runs_dir, jobs=None, stream=sys.stderr):
     cmd = [exe, "-j", str(jobs or default_jobs()), "--log", os.path.join(batch_dir, "@.log"), table, PULLOFF_SCRIPT]
     stream.write("yade-batch: %d runs: %s\n" % (len(todo), " ".join(cmd)))
     proc = subprocess.run(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                          env=dict(os.environ, OMP_NUM_THREADS="1"))
+                          env=yade_env())
     results = []
     for r, _ in todo:
         try:

@@ -31,6 +31,7 @@ def reexec_in_yade(script, argv):
         sys.exit(2)
     env = dict(os.environ, OMP_NUM_THREADS="1", MPLBACKEND="Agg",
                PYTHONPATH=ROOT + (os.pathsep + os.environ["PYTHONPATH"] if os.environ.get("PYTHONPATH") else ""))
+    env.pop("VIRTUAL_ENV", None)   # YADE would add the venv's site-packages (see analysis.runner.yade_env)
     os.execvpe(yade, [yade, "-n", "-x", script] + list(argv), env)
 
 

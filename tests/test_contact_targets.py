@@ -90,7 +90,7 @@ def test_effective_radius(R):
     assert contact.effective_radius(R, 3 * R) == pytest.approx(0.75 * R, rel=1e-15)
 
 
-@pytest.mark.parametrize("E,nu", itertools.product([1e6, 7e10], [0.0, 0.25, 0.49]))
+@pytest.mark.parametrize("E,nu", list(itertools.product([1e6, 7e10], [0.0, 0.25, 0.49])))
 def test_shear_modulus_round_trip(E, nu):
     G = contact.shear_modulus(E, nu)
     assert G * 2 * (1 + nu) == pytest.approx(E, rel=1e-15)

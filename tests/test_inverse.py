@@ -49,7 +49,7 @@ def msg(name, expected, got):
 # --------------------------------------------------------------------------------------------
 # JKR, eq (8), DMT
 # --------------------------------------------------------------------------------------------
-@pytest.mark.parametrize("F,R,E", itertools.product(FORCES, RADII, MODULI))
+@pytest.mark.parametrize("F,R,E", list(itertools.product(FORCES, RADII, MODULI)))
 def test_jkr_surface_energy_round_trip(F, R, E):
     g = inverse.jkr_surface_energy_for_force(F, R)
     assert g > 0
@@ -59,7 +59,7 @@ def test_jkr_surface_energy_round_trip(F, R, E):
     assert JKRCurve(g, E, R).pulloff_force == pytest.approx(F, rel=1e-14)
 
 
-@pytest.mark.parametrize("F,R,E", itertools.product(FORCES, RADII, MODULI))
+@pytest.mark.parametrize("F,R,E", list(itertools.product(FORCES, RADII, MODULI)))
 def test_eq8_surface_energy_round_trip(F, R, E):
     g8 = inverse.eq8_surface_energy_for_force(F, R)
     c = JKRCurve(g8, E, R)
@@ -74,7 +74,7 @@ def test_eq8_surface_energy_round_trip(F, R, E):
     assert F_ac == pytest.approx(-F, rel=1e-11), msg("F(a_c)", -F, F_ac)
 
 
-@pytest.mark.parametrize("F,R,E", itertools.product(FORCES, RADII, MODULI))
+@pytest.mark.parametrize("F,R,E", list(itertools.product(FORCES, RADII, MODULI)))
 def test_dmt_surface_energy_round_trip(F, R, E):
     g = inverse.dmt_surface_energy_for_force(F, R)
     # Infimum of the DMT law over delta > 0 by log-spaced sampling down to 1e-30 m: rel 1e-12.
