@@ -40,15 +40,8 @@ import numpy as np
 BREAKOFF_CONVENTIONS = ("edem", "force-minimum", "turning-point")
 DEFAULT_BREAKOFF = "edem"
 
-# Dimensionless u on the curve at each characteristic point.
-_U_FORCE_MIN = 3.0 ** (1.0 / 3.0)
+# Dimensionless u at zero overlap (u^3 = 4): where a new contact joins the curve.
 _U_ZERO_OVERLAP = 4.0 ** (1.0 / 3.0)
-_U_TURNING = 1.0
-_U_EDEM_CUTOFF = (18.0 * (0.75 - 1.0 / math.sqrt(2.0))) ** (1.0 / 6.0)
-
-
-def _delta_hat(u):
-    return u ** 4 - 4.0 * u
 
 
 def _force_hat(u):

@@ -421,6 +421,3 @@ class Params(dict):
     def with_overrides(self, overrides):
         """A new Params with ``overrides`` ((key, value) pairs or KEY=VALUE) applied and checked."""
         return load(self.path, overrides=self.overrides + list(overrides))
-
-    def as_plain_dict(self):
-        return dict(self)

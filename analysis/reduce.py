@@ -110,13 +110,6 @@ def _join_flags(flags):
     return ";".join(ordered) if ordered else STATUS_OK
 
 
-def flags_of(status):
-    """The set of flags of a ``status`` string ('ok' -> empty set)."""
-    if not isinstance(status, str) or status in ("", STATUS_OK):
-        return set() if status == STATUS_OK else {"unknown-status"}
-    return set(status.split(";"))
-
-
 # --- discovery -------------------------------------------------------------------------------
 def find_summaries(runs_dir):
     """Every run summary under ``runs_dir``: list of (path, data or None, error or None).
