@@ -5,6 +5,7 @@ import pytest
 
 from analysis.config import params
 from analysis.config import sweep
+from analysis.records import sweep_table
 
 
 def load_with_sweeps(tmp_path, body):
@@ -84,13 +85,13 @@ def test_shipped_profiles_expand_and_cover_the_papers_grids():
 
 def test_tables_are_written(tmp_path):
     runs = sweep.expand(params.load(profile="quick"))
-    sweep.write_batch_table(runs, str(tmp_path / "t.table"), params.DEFAULT_PARAMS, str(tmp_path / "runs"))
+    sweep_table.write_batch_table(runs, str(tmp_path / "t.table"), params.DEFAULT_PARAMS, str(tmp_path / "runs"))
     lines = (tmp_path / "t.table").read_text().splitlines()
     assert lines[0] == "description params out set"
     assert len(lines) == len(runs) + 1
     first = lines[1].split()
     assert first[0] == runs[0].run_id and "simulation.law=" in first[3]
-    sweep.write_run_list(runs, str(tmp_path / "r.json"), params.DEFAULT_PARAMS)
+    sweep_table.write_run_list(runs, str(tmp_path / "r.json"), params.DEFAULT_PARAMS)
     import json
     data = json.loads((tmp_path / "r.json").read_text())
     assert [r["run_id"] for r in data["runs"]] == [r.run_id for r in runs]

@@ -17,12 +17,13 @@ EXIT_FAILED_RUNS = 1
 
 def cmd_sweep(args, out):
     from analysis.config import sweep
+    from analysis.records import sweep_table
     p = load_params(args)
     runs = sweep.expand(p, args.name or None)
     if args.table:
-        sweep.write_batch_table(runs, args.table, p.path, os.path.abspath(args.runs_dir))
+        sweep_table.write_batch_table(runs, args.table, p.path, os.path.abspath(args.runs_dir))
     if args.list:
-        sweep.write_run_list(runs, args.list, p.path)
+        sweep_table.write_run_list(runs, args.list, p.path)
     if args.json:
         json.dump([r.as_dict() for r in runs], out, indent=1)
         out.write("\n")

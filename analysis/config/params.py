@@ -31,7 +31,7 @@ from analysis.config.schema import (_REQ, PRELOAD_KINDS, SCHEMA, SPEED_SCHEDULES
                                     schema_lines)
 
 from analysis.paths import PARAMS_DIR, ROOT, require_source_tree  # noqa: F401  (ROOT: re-exported for the tests)
-from analysis.records.schema import LAWS, PROTOCOLS  # noqa: F401  (re-exported: the CLI's choices)
+from analysis.physics.catalogue import LAWS, PROTOCOLS  # noqa: F401  (re-exported: the CLI's choices)
 # Measured inputs may carry ``sd`` or ``interval`` (analysis/findings/uncertainty.py propagates them).
 from analysis.config.uncertainty_fields import UNCERTAIN_KEYS, UNCERTAINTY_FIELDS, parse_uncertainty
 

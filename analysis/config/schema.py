@@ -4,7 +4,7 @@ analysis/config/params.py.
 """
 from analysis.config.plausibility import ALLOW_IMPLAUSIBLE
 from analysis.physics import jkr as _jkr
-from analysis.records.schema import LAWS, PROTOCOLS
+from analysis.physics.catalogue import LAWS, PROTOCOLS
 
 PRELOAD_KINDS = ("overlap_ratio", "overlap_m", "force_N")
 SPEED_SCHEDULES = ("auto", "fixed", "constant")

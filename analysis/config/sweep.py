@@ -16,15 +16,14 @@ A grid entry is a list of values, or a mapping with any of ``values: [...]``,
 ``linspace: [start, stop, n]``, ``logspace: [start, stop, n]`` (start and stop are values, not
 exponents), whose union is taken.  Every key must be a parameter key and every run's parameter
 set is validated; a run shared by two sweeps (same overrides) is run once.  Tables are never
-written by hand: ``python -m analysis sweep`` writes them.
+written by hand: ``python -m analysis sweep`` writes them (their file format:
+analysis.records.sweep_table).
 """
 import itertools
-import json
 
 import numpy as np
 
 from analysis.config import params as params_mod
-from analysis.records.io import atomic_write_text
 
 SWEEP_FIELDS = ("description", "set", "grid", "figures")
 
@@ -178,43 +177,6 @@ def expand(p, names=None):
     return runs
 
 
-def write_run_list(runs, path, params_path):
-    """JSON list for the in-process runner: params file and each run's id and overrides."""
-    data = {"params": params_path, "runs": [r.as_dict() for r in runs]}
-    atomic_write_text(path, json.dumps(data, indent=1, default=_json_default))
-
-
-def write_batch_table(runs, path, params_path, out_dir):
-    """A yade-batch parameter table for ``yade_scripts/pulloff.py``.
-
-    Columns are the script's own option names: ``description`` (the run id, which yade-batch
-    also uses to name the job's log), ``params``, ``out`` and ``set`` (the overrides as
-    ``KEY=VALUE`` joined by ``;``: table cells cannot hold dotted names as columns).
-    """
-    lines = ["description params out set"]
-    for r in runs:
-        cell = ";".join("%s=%s" % (k, _yaml_scalar(v)) for k, v in r.overrides.items())
-        for text in (r.run_id, params_path, out_dir, cell):
-            if any(c.isspace() for c in text):
-                raise ValueError("yade-batch table cell %r contains white space" % text)
-        lines.append(" ".join([r.run_id, params_path, out_dir, cell]))
-    atomic_write_text(path, "\n".join(lines) + "\n")
-
-
-def _yaml_scalar(v):
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, float):
-        return repr(v)
-    return str(v)
-
-
-def _json_default(v):
-    if isinstance(v, (np.floating, np.integer)):
-        return v.item()
-    raise TypeError(type(v))
-
-
 def count_by_sweep(runs):
     out = {}
     for r in runs:
@@ -223,4 +185,4 @@ def count_by_sweep(runs):
     return out
 
 
-__all__ = ["RunSpec", "expand", "run_id_for", "write_run_list", "write_batch_table", "count_by_sweep"]
+__all__ = ["RunSpec", "expand", "run_id_for", "count_by_sweep"]

@@ -7,6 +7,7 @@
 - ``dmt``              DMT (YADE's built-in adhesion), 4 pi gamma R*
 - ``inverse``          law parameter for a target pull-off force
 - ``references``       resolved parameters -> E*, R* and the pull-off reference of each law
+- ``catalogue``        the model vocabulary: laws, protocols, each law's parameter and display name
 
 Equations, conventions and sources: docs/physics.md.
 """

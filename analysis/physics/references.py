@@ -15,7 +15,7 @@ from analysis.physics import inverse
 from analysis.physics import jkr
 from analysis.physics import linear_cohesion
 from analysis.physics import targets
-from analysis.records.schema import LAW_PARAMETER_NAME
+from analysis.physics.catalogue import LAW_PARAMETER_NAME
 
 #: Gravity is switched off ('auto') when one sphere's weight is below this fraction of the
 #: reference force: it then changes the measured pull-off by less than that fraction.

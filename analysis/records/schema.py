@@ -107,17 +107,6 @@ HEADLINE = ("run_id", "law", "protocol", "outcome", "stable", "exit_status", "pe
             "dt_fraction", "steps", "wall_time_s", "summary_path", "curve_max_relative_deviation")
 
 # ---------------------------------------------------------------- laws -------------------------
-LAWS = ("jkr", "linear", "dmt", "hertz")
-PROTOCOLS = ("pulloff", "seed", "kinematic")
-#: Laws with a cohesion parameter (the ones that can be calibrated).
-COHESIVE_LAWS = ("jkr", "linear", "dmt")
-#: Name of each law's cohesion parameter inside its section of the parameter file (None: none).
-LAW_PARAMETER_NAME = {"jkr": "surface_energy_J_m2", "dmt": "surface_energy_J_m2",
-                      "linear": "energy_density_J_m3", "hertz": None}
-#: Dotted parameter key of each cohesive law's parameter.
-LAW_PARAMETER_KEY = {law: "%s.%s" % (law, name) for law, name in LAW_PARAMETER_NAME.items() if name}
-#: Display name of each law (figures, report).
-LAW_DISPLAY_NAME = {"jkr": "JKR", "linear": "linear cohesion", "dmt": "DMT (YADE built-in)", "hertz": "Hertz"}
-#: Symbol and unit of each parameter name (report, figures).
-PARAMETER_SYMBOL = {"surface_energy_J_m2": "γ", "energy_density_J_m3": "k"}
-PARAMETER_UNIT = {"surface_energy_J_m2": "J/m²", "energy_density_J_m3": "J/m³"}
+# The model vocabulary lives in the physics layer (a leaf too); re-exported for the records' readers.
+from analysis.physics.catalogue import (COHESIVE_LAWS, LAW_DISPLAY_NAME, LAW_PARAMETER_KEY,  # noqa: E402,F401
+                                        LAW_PARAMETER_NAME, LAWS, PARAMETER_SYMBOL, PARAMETER_UNIT, PROTOCOLS)

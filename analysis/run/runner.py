@@ -377,9 +377,9 @@ def run_yade_batch(p, todo, runs_dir, jobs=None, stream=sys.stderr):
 
 def _yade_batch_pass(exe, specs, p, runs_dir, batch_dir, jobs, attempt, stream):
     """One yade-batch over ``specs``; returns its exit in words."""
-    from analysis.config import sweep
+    from analysis.records import sweep_table
     table = os.path.join(batch_dir, "yade-batch%s.table" % ("-retry%d" % attempt if attempt else ""))
-    sweep.write_batch_table(specs, table, p.path, runs_dir)
+    sweep_table.write_batch_table(specs, table, p.path, runs_dir)
     cmd = [exe, "-j", str(jobs or default_jobs()), "--log", os.path.join(batch_dir, "@.log"), table, PULLOFF_SCRIPT]
     stream.write("yade-batch: %d runs%s: %s\n" % (len(specs), " (retry)" if attempt else "", " ".join(cmd)))
     proc = subprocess.run(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
