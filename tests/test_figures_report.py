@@ -35,6 +35,8 @@ from analysis.report import build as report  # noqa: E402
 from analysis.report import from_results as report_command  # noqa: E402
 from analysis.report import html as report_html  # noqa: E402
 from analysis.findings import seed as seed_findings  # noqa: E402
+from analysis.findings import selection  # noqa: E402
+from analysis.findings import strain as strain_findings  # noqa: E402
 from analysis.records import io as records_io  # noqa: E402
 from analysis.records import schema  # noqa: E402
 
@@ -154,12 +156,12 @@ def test_seed_and_pulloff_side_by_side_and_the_plot_cli(study, tmp_path):
 
 def test_individual_figure_helpers(study):
     df = study["df"]
-    assert paper_figures.fig2b_surface_energy(df, 150.0) == 170.0, "nearest swept gamma to 150 is 170"
-    assert paper_figures.fig2b_surface_energy(df, 0.04) == 0.05, "nearest swept gamma to 0.04 is 0.05"
+    assert selection.fig2b_surface_energy(df, 150.0) == 170.0, "nearest swept gamma to 150 is 170"
+    assert selection.fig2b_surface_energy(df, 0.04) == 0.05, "nearest swept gamma to 0.04 is 0.05"
     only_one_dt = df[(df["law"] == "jkr") & (df["dt_fraction"] == 0.02)]
-    assert paper_figures.fig2b_surface_energy(only_one_dt) is None, "no gamma with two time steps: None"
+    assert selection.fig2b_surface_energy(only_one_dt) is None, "no gamma with two time steps: None"
     assert calibration_record.load_calibration(study["cal_path"]) == study["cal"], "calibration read from its JSON path"
-    reps = curve_figures.pick_representative_runs(df, study["runs"])
+    reps = strain_findings.pick_representative_runs(df, study["runs"])
     assert set(reps) == {"jkr", "linear", "dmt"}, "hertz has no tensile force so no usable run; got %s" % set(reps)
     assert [r["dt_fraction"] for r in reps["jkr"]] == [0.01, 0.2], "smallest and largest step of the median gamma"
     # a_0 / R = (4 pi gamma R*^2 / E*)^(1/3) / R with R* = 25 um, E* = 1.333e8 Pa, R = 50 um: 0.0168, 0.0622,
@@ -463,12 +465,12 @@ def test_force_overlap_flags_runs_outside_the_small_strain_range(study, monkeypa
     df = study["df"]
     big = df[(df["law"] != "jkr") | (df["parameter"] >= 10.0)]
     p = run_params("jkr")
-    strain = [x for x in curve_figures.strain_of_runs(big, study["runs"], p) if x["law"] == "jkr"]
+    strain = [x for x in strain_findings.strain_of_runs(big, study["runs"], p) if x["law"] == "jkr"]
     a0 = (4 * math.pi * 170.0 * 25e-6 ** 2 / (2.5e8 / 1.875)) ** (1 / 3) / 50e-6
     assert [x["parameter"] for x in strain] == [170.0, 170.0], "median of 10, 170 -> 170, got %s" % strain
     assert all(x["outside"] and x["a0_over_R"] == pytest.approx(a0, rel=1e-12) for x in strain), \
         "a_0/R = %.4g >= 0.1 must be flagged: %s" % (a0, strain)
-    inside = [x for x in curve_figures.strain_of_runs(df, study["runs"], p) if x["law"] == "jkr"]
+    inside = [x for x in strain_findings.strain_of_runs(df, study["runs"], p) if x["law"] == "jkr"]
     assert inside and not any(x["outside"] for x in inside), "gamma = 0.05 is within the range: %s" % inside
     drawn = {}
     monkeypatch.setattr(curve_figures, "save", lambda fig, *_: drawn.update(
@@ -477,7 +479,7 @@ def test_force_overlap_flags_runs_outside_the_small_strain_range(study, monkeypa
     assert any("outside small-strain range" in t for t in drawn["texts"]), "flag missing: %s" % drawn["texts"]
     curve_figures.fig_force_overlap(df, "unused", study["runs"], p)
     assert not any("outside small-strain range" in t for t in drawn["texts"]), "no flag expected within the range"
-    census = curve_figures.small_strain_census(df, p)
+    census = strain_findings.small_strain_census(df, p)
     assert census["jkr"] == (8, 21, 10.0), "usable JKR runs at gamma 10, 170 (6 pulloff, 2 seed) of 21: %s" % census
     note = "\n".join(report.sections.strain_note(strain, census))
     assert "**outside**" in note and "2 of the 2 runs shown lie outside" in note and "JKR: 8 of 21" in note, note

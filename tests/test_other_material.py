@@ -22,7 +22,8 @@ from test_reduce import write_run  # noqa: E402
 from analysis import figures  # noqa: E402
 from analysis.config import params as params_mod  # noqa: E402
 from analysis.figures import paper as paper_figures  # noqa: E402
-from analysis.figures.selection import is_paper_material  # noqa: E402
+from analysis.findings.paper import is_paper_material  # noqa: E402
+from analysis.findings.selection import fig2b_choice  # noqa: E402
 from analysis.findings import convergence as conv_mod  # noqa: E402
 from analysis.records import reduce  # noqa: E402
 from analysis.report import build as report  # noqa: E402
@@ -184,7 +185,7 @@ def test_convergence_recommendation_from_the_users_sweep(limestone):
 
 
 def test_fig2b_shows_the_users_dt_sweep(limestone):
-    gamma, why = paper_figures.fig2b_choice(limestone["df"], paper_material=False)
+    gamma, why = fig2b_choice(limestone["df"], paper_material=False)
     assert gamma == GAMMA_SWEPT, "fig2b shows the surface energy run at the most time steps, %g; got %r" % (
         GAMMA_SWEPT, gamma)
     assert "most time steps (4)" in why, why

@@ -1,7 +1,8 @@
 """Figures of the study, drawn with matplotlib from the reduced table, the run logs and the
 calibration: the paper's Figs 2a, 2b, 3, 4 (paper), force against overlap from the logs
 (curves), the calibration (calibration), the stability map (stability; drawn by the report's
-stability section).  The shared look is style; which runs are shown, selection.
+stability section).  The shared look is style; which runs are shown is decided in
+analysis.findings (selection, strain).
 
 :func:`make_all_figures` draws every figure of :data:`FIGURE_NAMES`; :data:`CAPTIONS` are the
 report's captions.
@@ -9,9 +10,9 @@ report's captions.
 from analysis.figures.calibration import fig_calibration
 from analysis.figures.curves import fig_force_overlap
 from analysis.figures.paper import fig2a, fig2b, fig3, fig4
-from analysis.figures.selection import params_or_table
-from analysis.findings.ablation import split_conditions
 from analysis.figures.style import FigureSkipped  # noqa: F401  (re-exported: callers catch it)
+from analysis.findings.ablation import split_conditions
+from analysis.findings.selection import params_or_table
 
 #: Figure name -> caption (the report uses these).
 CAPTIONS = {

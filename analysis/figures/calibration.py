@@ -6,7 +6,7 @@ from analysis.figures.style import (PARAMETER_AXIS_LABEL, PARAMETER_MATHTEXT, fi
                                     percent_label, save, skip, styled)
 from analysis.physics import inverse
 from analysis.records.calibration import load_calibration
-from analysis.records.schema import COHESIVE_LAWS, LAW_DISPLAY_NAME
+from analysis.physics.catalogue import COHESIVE_LAWS, LAW_DISPLAY_NAME
 
 #: Colour and mathtext label of each target force (the calibration's target names).
 TARGET_COLOR = {"F_vdW1": "tab:red", "F_vdW2": "tab:blue"}

@@ -13,8 +13,9 @@ import matplotlib
 import numpy as np
 import pandas as pd
 
-from analysis.figures.selection import (is_paper_material, main_breakoff, nearest, params_or_table, protocols_present,
-                                        sphere_contact, usable_runs_of_law)
+from analysis.findings.paper import PAPER_FIG2B_GAMMA, PAPER_FIG3_DT_FRACTION, is_paper_material
+from analysis.findings.selection import (fig2b_surface_energy, main_breakoff, nearest, params_or_table,
+                                         protocols_present, sphere_contact, usable_runs_of_law)
 from analysis.figures.style import (excluded_note, finish, finish_with_residuals, log_axes, panels,
                                     panels_with_residuals, parameter_grid, percent_label, save, skip, styled)
 from analysis.physics import jkr
@@ -22,8 +23,6 @@ from analysis.physics import linear_cohesion
 from analysis.physics import references
 from analysis.records.reduce import STATUS_OK, usable
 
-PAPER_FIG2B_GAMMA = 170.0       # J/m2, the surface energy of the paper's Fig. 2b
-PAPER_FIG3_DT_FRACTION = 0.02   # the time step of the paper's Fig. 3
 TARGET_STYLE = {"F_vdW1_N": ("tab:red", r"$F_{vdW,1}$ (Rumpf-Molerus, eq 2)"),
                 "F_vdW2_N": ("tab:blue", r"$F_{vdW,2}$ (Hamaker, eq 3)")}
 GAMMA_LABEL = r"surface energy $\gamma$ [J/m$^2$]"
@@ -152,32 +151,6 @@ def fig2a(df, out_dir, params=None, name="fig2a"):
     reference; one panel per protocol."""
     fig, why = draw_fig2a(df, params)
     return skip(name, why) if fig is None else save(fig, out_dir, name)
-
-
-def fig2b_choice(df, gamma=PAPER_FIG2B_GAMMA, paper_material=True):
-    """(surface energy, why in words) that fig2b shows: of the JKR surface energies run (usable
-    runs) at two or more dt fractions, the one run at the most dt fractions (the user's own dt
-    sweep); among ties the nearest to ``gamma`` (in log) for the paper's material, else the
-    median of the tied values.  (None, None) if none was run at two dt fractions."""
-    good, _ = usable_runs_of_law(df, "jkr")
-    if good.empty:
-        return None, None
-    n_dt = good.groupby("parameter")["dt_fraction"].nunique()
-    multi = n_dt[n_dt >= 2]
-    if not len(multi):
-        return None, None
-    top = sorted(float(v) for v in multi[multi == multi.max()].index)
-    why = "the surface energy run at the most time steps (%d)" % int(multi.max())
-    if len(top) == 1:
-        return top[0], why
-    if paper_material:
-        return nearest(top, gamma), why + ", of the %d so run the nearest to %.4g J/m²" % (len(top), gamma)
-    return top[(len(top) - 1) // 2], why + ", the median of the %d so run" % len(top)
-
-
-def fig2b_surface_energy(df, gamma=PAPER_FIG2B_GAMMA, paper_material=True):
-    """The surface energy of :func:`fig2b_choice` (None if there is none)."""
-    return fig2b_choice(df, gamma, paper_material)[0]
 
 
 #: Markers of the break-off series of fig2b, largest first so that coinciding series all show.

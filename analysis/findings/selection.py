@@ -1,49 +1,16 @@
-"""Which runs and values the figures show: usable runs of a law from the reduced table
-(analysis.records.reduce), the break-off convention and protocols present, the contact set-up."""
-import functools
+"""Which runs and values the figures and the report show: usable runs of a law from the reduced
+table (analysis.records.reduce), the break-off convention and protocols present, the contact
+set-up, the surface energy of Fig. 2b."""
 import math
 
 import numpy as np
 import pandas as pd
 
-from analysis.config import params as params_mod
+from analysis.findings.paper import PAPER_FIG2B_GAMMA
 from analysis.physics import jkr
 from analysis.physics import references
+from analysis.physics.catalogue import PROTOCOLS
 from analysis.records.reduce import params_from_table, usable
-from analysis.records.schema import PROTOCOLS
-
-#: The physical keys that say which powder is studied: the bulk measurements (Table 1 for the
-#: paper's beads) and the particle's size and density.  The moduli are left out: the paper does
-#: not give them (its Table 2 is missing), so a study of the beads with another assumed E is
-#: still a study of the paper's material.
-MATERIAL_KEYS = ("material.sauter_diameter_m", "material.cohesion_Pa", "material.internal_friction_angle_deg",
-                 "material.porosity", "material.hamaker_constant_J", "material.separation_distance_m",
-                 "material.curvature_radius_m", "particle.radius_m", "particle.density_kg_m3")
-_SAME_RTOL = 1e-6
-
-
-@functools.lru_cache(maxsize=1)
-def _paper_material():
-    p = params_mod.load(params_mod.DEFAULT_PARAMS)
-    return {k: float(p[k]) for k in MATERIAL_KEYS}
-
-
-def is_paper_material(params):
-    """Whether ``params`` (a Params or a dict of dotted keys) describe the paper's glass beads:
-    every key of :data:`MATERIAL_KEYS` equal (to 1e-6 relative) to params/default.yaml's.  None
-    (no parameters) counts as the paper's material, the default."""
-    if params is None:
-        return True
-    ref = _paper_material()
-    for key, value in ref.items():
-        try:
-            v = float(params[key])
-        except (KeyError, TypeError, ValueError):
-            return False
-        if not math.isclose(v, value, rel_tol=_SAME_RTOL):
-            return False
-    return True
-
 
 #: Reduced-table columns the figures use as numbers.
 NUMERIC_COLUMNS = ("peak_tensile_force_N", "reference_force_N", "parameter", "dt_fraction",
@@ -108,3 +75,29 @@ def nearest(values, target, log=True):
     v = np.asarray(sorted(set(values)), float)
     d = np.abs(np.log(v / target)) if log else np.abs(v - target)
     return float(v[int(np.argmin(d))])
+
+
+def fig2b_choice(df, gamma=PAPER_FIG2B_GAMMA, paper_material=True):
+    """(surface energy, why in words) that fig2b shows: of the JKR surface energies run (usable
+    runs) at two or more dt fractions, the one run at the most dt fractions (the user's own dt
+    sweep); among ties the nearest to ``gamma`` (in log) for the paper's material, else the
+    median of the tied values.  (None, None) if none was run at two dt fractions."""
+    good, _ = usable_runs_of_law(df, "jkr")
+    if good.empty:
+        return None, None
+    n_dt = good.groupby("parameter")["dt_fraction"].nunique()
+    multi = n_dt[n_dt >= 2]
+    if not len(multi):
+        return None, None
+    top = sorted(float(v) for v in multi[multi == multi.max()].index)
+    why = "the surface energy run at the most time steps (%d)" % int(multi.max())
+    if len(top) == 1:
+        return top[0], why
+    if paper_material:
+        return nearest(top, gamma), why + ", of the %d so run the nearest to %.4g J/m²" % (len(top), gamma)
+    return top[(len(top) - 1) // 2], why + ", the median of the %d so run" % len(top)
+
+
+def fig2b_surface_energy(df, gamma=PAPER_FIG2B_GAMMA, paper_material=True):
+    """The surface energy of :func:`fig2b_choice` (None if there is none)."""
+    return fig2b_choice(df, gamma, paper_material)[0]

@@ -15,9 +15,9 @@ import pandas as pd
 
 from analysis.config import params as params_mod
 from analysis.findings import convergence as conv_mod
-from analysis.figures import paper as fig_paper
-from analysis.figures.curves import small_strain_census, strain_of_runs
 from analysis.findings.seed import seed_analysis
+from analysis.findings.selection import fig2b_choice
+from analysis.findings.strain import small_strain_census, strain_of_runs
 from analysis.physics import references
 from analysis.records.calibration import load_calibration
 from analysis.records.io import atomic_write_text
@@ -125,8 +125,8 @@ def _material_sections(df, p, E, Rs, table, summary, seed, params, paper, comman
 
 
 def _fig2b_caption(df, paper):
-    """Fig 2b's caption with the surface energy it shows and why (analysis.figures.paper.fig2b_choice)."""
-    gamma, why = fig_paper.fig2b_choice(df, paper_material=paper)
+    """Fig 2b's caption with the surface energy it shows and why (analysis.findings.selection.fig2b_choice)."""
+    gamma, why = fig2b_choice(df, paper_material=paper)
     if gamma is None:
         return None
     return ("JKR pull-off force against the time-step fraction at γ = %s J/m² (%s), with the analytic "

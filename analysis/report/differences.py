@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from analysis.figures.paper import PAPER_FIG2B_GAMMA as PAPER_GAMMA
+from analysis.findings.paper import PAPER_FIG2B_GAMMA as PAPER_GAMMA
 from analysis.physics import inverse
 from analysis.physics import jkr
 from analysis.physics import references

@@ -1,5 +1,5 @@
 """What the report says depends on the material studied: the paper's glass beads (params/default.yaml's
-material and particle values, :func:`analysis.figures.selection.is_paper_material`) get the
+material and particle values, :func:`analysis.findings.paper.is_paper_material`) get the
 comparison with the paper; any other powder gets its own words ("the particle (R = 10 µm)") and
 none of the paper's.  Also the recommended time step for this material: the convergence verdict of
 the user's own dt sweep (analysis.findings.convergence) capped by the stability limit (the stability
@@ -11,10 +11,10 @@ import os
 
 import pandas as pd
 
-from analysis.figures.selection import is_paper_material
 from analysis.findings.convergence import MIN_DT_TO_JUDGE
+from analysis.findings.paper import is_paper_material
 from analysis.findings.stability import measured_limits
-from analysis.records import schema
+from analysis.physics import catalogue
 from analysis.records.reduce import usable
 from analysis.records.stability_map import read_map
 from analysis.report.format import number, percent
@@ -87,7 +87,7 @@ def recommendation_lines(convergence_summary, results_dir, df):
         finding = f["protocols"][proto]
         limit, source = stability_limit(results_dir, df, law)
         rec = recommended_step(finding, limit)
-        name = schema.LAW_DISPLAY_NAME.get(law, law)
+        name = catalogue.LAW_DISPLAY_NAME.get(law, law)
         lim_text = ("stability limit %s (%s)" % (percent(limit), source)) if limit else "no stability limit known"
         if not rec == rec:
             out.append("- Recommended time step, %s: none: no group of this law was run at %d or more time "

@@ -13,11 +13,11 @@ import pandas as pd
 from analysis.config import params as params_mod
 from analysis.findings import convergence as conv_mod
 from analysis.figures import CAPTIONS
-from analysis.figures.curves import SMALL_STRAIN_RATIO
+from analysis.findings.strain import SMALL_STRAIN_RATIO
+from analysis.physics import catalogue
 from analysis.physics import inverse
 from analysis.physics import jkr
 from analysis.physics import references
-from analysis.records import schema
 from analysis.records.reduce import PARAM_PREFIX, STATUS_OK, status_counts, usable
 from analysis.report import differences
 from analysis.report import seed_section
@@ -44,11 +44,11 @@ def _sentence_case(text):
 
 def law_name(law):
     """A law's display name at the start of a sentence."""
-    return _sentence_case(schema.LAW_DISPLAY_NAME.get(law, law))
+    return _sentence_case(catalogue.LAW_DISPLAY_NAME.get(law, law))
 
 
 def _symbol(parameter_name):
-    return schema.PARAMETER_SYMBOL.get(parameter_name, parameter_name)
+    return catalogue.PARAMETER_SYMBOL.get(parameter_name, parameter_name)
 
 
 #: The paper, cited once at the top of every report: for the glass beads the report reproduces and
@@ -80,7 +80,7 @@ def summary(cal, convergence_summary, tolerance, seed, E, Rs, paper=True, recomm
         out.append("- %s, target %s = %s N: **%s = %s ± %s %s** (analytic %s)."
                    % (law_name(r["law"]), r["target"], number(r["target_force_N"], 3), _symbol(r["parameter_name"]),
                       number(r.get("simulated_parameter")), number(r.get("uncertainty"), 2),
-                      schema.PARAMETER_UNIT.get(r["parameter_name"], ""), number(r["analytic_parameter"])))
+                      catalogue.PARAMETER_UNIT.get(r["parameter_name"], ""), number(r["analytic_parameter"])))
     if paper:
         out.append("- The JKR pull-off is F_c = 3πγR\\*, twice the paper's eq (8); γ = 170 J/m² gives %s N, "
                    "orders of magnitude above the paper's micronewton forces."
@@ -91,14 +91,14 @@ def summary(cal, convergence_summary, tolerance, seed, E, Rs, paper=True, recomm
             proto = "pulloff" if "pulloff" in f["protocols"] else next(iter(f["protocols"]))
             req = f["protocols"][proto]["required_dt_fraction"]
             out.append("- Time step, %s (protocol %s): %s." % (
-                schema.LAW_DISPLAY_NAME[law], proto, "converged within %s up to %s of the Rayleigh step" % (
+                catalogue.LAW_DISPLAY_NAME[law], proto, "converged within %s up to %s of the Rayleigh step" % (
                     percent(tolerance), percent(req)) if req == req else "convergence not tested (one time step)"))
         elif law in convergence_summary:
             f = convergence_summary[law]
             proto = "pulloff" if "pulloff" in f["protocols"] else next(iter(f["protocols"]))
             out.append("- Time step, %s (protocol %s): converged within %s up to %s of the Rayleigh step; "
                        "paper: %s needed; %s." % (
-                           schema.LAW_DISPLAY_NAME[law], proto, percent(tolerance),
+                           catalogue.LAW_DISPLAY_NAME[law], proto, percent(tolerance),
                            percent(f["protocols"][proto]["required_dt_fraction"]),
                            percent(f["claim_dt_fraction"]), differences.VERDICT_WORDS.get(f["verdict"], f["verdict"])))
     out += list(recommendations)
@@ -224,7 +224,7 @@ def _calibrate_command(cal, cal_shown, params_opt=""):
 def _calibration_rows(cal, Rs):
     rows = []
     for r in cal["results"]:
-        unit = schema.PARAMETER_UNIT.get(r["parameter_name"], "")
+        unit = catalogue.PARAMETER_UNIT.get(r["parameter_name"], "")
         eq8 = ""
         if r["law"] == "jkr" and r.get("target_force_N"):
             eq8 = number(inverse.eq8_surface_energy_for_force(r["target_force_N"], Rs))
@@ -264,7 +264,7 @@ def calibration(cal, Rs, cal_shown, paper=True, params_opt=""):
         out.append("- %s, target %s (%s N): calibrated %s = %s ± %s %s (analytic %s)."
                    % (law_name(r["law"]), r["target"], number(r["target_force_N"]), _symbol(r["parameter_name"]),
                       number(r.get("simulated_parameter")), number(r.get("uncertainty"), 2),
-                      schema.PARAMETER_UNIT.get(r["parameter_name"], ""), number(r["analytic_parameter"])))
+                      catalogue.PARAMETER_UNIT.get(r["parameter_name"], ""), number(r["analytic_parameter"])))
     out.append("")
     for f in cal.get("failures") or []:
         out.append("- **Not calibrated**: %s, target %s (%s N): %s." % (
@@ -324,8 +324,8 @@ def _plot_command(name, reduced_shown, fig_dir_shown, cal_shown, runs_shown):
 
 def strain_note(strain, census=None):
     """The lines under the force-overlap figure: each representative run's small-strain ratios
-    (analysis.figures.curves.strain_of_runs) and, from ``census``
-    (analysis.figures.curves.small_strain_census), how many usable runs lie outside the range."""
+    (analysis.findings.strain.strain_of_runs) and, from ``census``
+    (analysis.findings.strain.small_strain_census), how many usable runs lie outside the range."""
     if not strain:
         return []
     rows = [[x["run_id"], x["law"], number(x["parameter"]), percent(x["dt_fraction"]), number(x["a0_over_R"], 3),

@@ -7,7 +7,7 @@ that lists them.
 import math
 
 from analysis.findings import seed as seed_findings
-from analysis.records.schema import LAW_DISPLAY_NAME
+from analysis.physics.catalogue import LAW_DISPLAY_NAME
 from analysis.report.format import markdown_table, number, percent
 
 #: The laws in the order the text takes them.

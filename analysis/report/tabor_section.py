@@ -5,7 +5,7 @@ import pandas as pd
 
 from analysis.physics import contact
 from analysis.records.reduce import usable
-from analysis.records.schema import LAW_DISPLAY_NAME
+from analysis.physics.catalogue import LAW_DISPLAY_NAME
 from analysis.report.format import markdown_table, number
 
 
