@@ -5,13 +5,15 @@ scripts and the parameter files are found beside it, under the repository root.
 """
 import os
 
+from analysis.errors import InputError
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PARAMS_DIR = os.path.join(ROOT, "params")
 YADE_SCRIPTS_DIR = os.path.join(ROOT, "yade_scripts")
 DOCS_DIR = os.path.join(ROOT, "docs")
 
 
-class SourceTreeMissing(RuntimeError):
+class SourceTreeMissing(InputError, RuntimeError):
     """The package was installed without the repository around it (``pip install .``)."""
 
 

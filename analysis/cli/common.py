@@ -1,11 +1,10 @@
 """Shared pieces of the subcommands: parameter options, the user-facing error, text tables."""
 from analysis.config import params as params_mod
+from analysis.errors import InputError
 
-EXIT_USAGE = 2
 
-
-class CLIError(Exception):
-    """A user-facing error: printed as 'Error: ...', exit 2."""
+class CLIError(InputError):
+    """A bad option or argument of a subcommand: printed as 'Error: ...', exit 2 (analysis.errors)."""
 
 
 def add_params_options(p):

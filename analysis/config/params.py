@@ -34,6 +34,7 @@ from analysis.paths import PARAMS_DIR, ROOT, require_source_tree  # noqa: F401  
 from analysis.physics.catalogue import LAWS, PROTOCOLS  # noqa: F401  (re-exported: the CLI's choices)
 # Measured inputs may carry ``sd`` or ``interval`` (analysis/findings/uncertainty.py propagates them).
 from analysis.config.uncertainty_fields import UNCERTAIN_KEYS, UNCERTAINTY_FIELDS, parse_uncertainty
+from analysis.errors import InputValueError
 
 DEFAULT_PARAMS = os.path.join(PARAMS_DIR, "default.yaml")
 
@@ -41,8 +42,8 @@ SOURCES = ("table1", "paper", "derived", "assumed", "measured")
 PROVENANCE_SECTIONS = ("material", "particle", "plate")
 
 
-class ParamsError(ValueError):
-    """Invalid parameters; ``lines`` holds one message per problem."""
+class ParamsError(InputValueError):
+    """Invalid parameters; ``lines`` holds one message per problem (an input error: exit 2)."""
 
     def __init__(self, lines):
         self.lines = list(lines)

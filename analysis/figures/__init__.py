@@ -10,6 +10,7 @@ report's captions.
 from analysis.figures.calibration import fig_calibration
 from analysis.figures.curves import fig_force_overlap
 from analysis.figures.paper import fig2a, fig2b, fig3, fig4
+from analysis.errors import InputValueError
 from analysis.figures.style import FigureSkipped  # noqa: F401  (re-exported: callers catch it)
 from analysis.findings.ablation import split_conditions
 from analysis.findings.selection import params_or_table
@@ -57,7 +58,7 @@ def make_all_figures(reduced_df, out_dir, calibration=None, runs_dir=None, param
     names = list(FIGURE_NAMES if not only else only)
     bad = [n for n in names if n not in FIGURE_NAMES]
     if bad:
-        raise ValueError("unknown figure(s) %s (choose from %s)" % (", ".join(bad), ", ".join(FIGURE_NAMES)))
+        raise InputValueError("unknown figure(s) %s (choose from %s)" % (", ".join(bad), ", ".join(FIGURE_NAMES)))
     p = params_or_table(reduced_df, params)
     clean, paper = split_conditions(reduced_df)
     makers = {

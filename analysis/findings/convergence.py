@@ -25,6 +25,7 @@ import numpy as np
 import pandas as pd
 
 from analysis.config import params as params_mod
+from analysis.errors import InputValueError
 from analysis.records.io import atomic_write_json, atomic_write_text
 from analysis.records.reduce import PARAM_PREFIX, usable
 
@@ -87,7 +88,7 @@ def convergence_points(df, tolerance=DEFAULT_TOLERANCE):
     ``run_ids``.
     """
     if not tolerance > 0:
-        raise ValueError("tolerance must be > 0, got %r" % tolerance)
+        raise InputValueError("tolerance must be > 0, got %r" % tolerance)
     cols = ["law", "protocol", "parameter_name", "parameter", "breakoff", "group", "dt_fraction",
             "force_N", "force_std_N", "n_runs", "reference_force_N", "converged_force_N",
             "deviation", "within_tolerance", "error_vs_reference", "accurate", "run_ids"]

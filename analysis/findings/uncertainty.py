@@ -10,6 +10,7 @@ interval's ends) and gives the relative change of gamma and k.  docs/physics.md#
 import numpy as np
 
 from analysis.config.uncertainty_fields import UNCERTAIN_KEYS
+from analysis.errors import InputValueError
 from analysis.physics import contact, inverse, jkr, linear_cohesion, targets
 
 PERCENTILES = (2.5, 16.0, 50.0, 84.0, 97.5)
@@ -36,7 +37,7 @@ def distributions(p, porosity_range=None):
     if porosity_range is not None:
         lo, hi = float(porosity_range[0]), float(porosity_range[1])
         if not 0.0 < lo < hi < 1.0:
-            raise ValueError("--porosity-range %r %r: must satisfy 0 < low < high < 1" % (lo, hi))
+            raise InputValueError("--porosity-range %r %r: must satisfy 0 < low < high < 1" % (lo, hi))
         out["material.porosity"] = ("uniform", lo, hi)
     return out
 
@@ -203,7 +204,7 @@ def statements(p, dists, oat, preload, porosity_rows):
 def analyse(p, n=DEFAULT_SAMPLES, seed=DEFAULT_SEED, porosity_range=None):
     """The whole propagation as a JSON-ready dict (the samples themselves under '_samples')."""
     if not n >= 2:
-        raise ValueError("--samples %r: at least 2 samples are needed" % n)
+        raise InputValueError("--samples %r: at least 2 samples are needed" % n)
     dists = distributions(p, porosity_range)
     values, dropped = monte_carlo(p, dists, n, seed)
     base = quantities(p, {})

@@ -3,6 +3,8 @@ checked for the keys its readers (the calibration figure, the report) use."""
 import json
 import os
 
+from analysis.errors import InputFileError, InputValueError
+
 #: Keys every entry of the calibration's ``results`` list carries.
 CALIBRATION_RESULT_KEYS = ("law", "target", "target_force_N", "parameter_name", "analytic_parameter",
                            "simulated_parameter")
@@ -20,13 +22,13 @@ def load_calibration(calibration):
             with open(calibration, encoding="utf-8") as fh:
                 calibration = json.load(fh)
         except FileNotFoundError:
-            raise OSError("calibration file %s does not exist" % calibration)
+            raise InputFileError("calibration file %s does not exist" % calibration)
         except ValueError as exc:
-            raise ValueError("calibration file %s is not valid JSON: %s" % (calibration, str(exc).splitlines()[0]))
+            raise InputValueError("calibration file %s is not valid JSON: %s" % (calibration, str(exc).splitlines()[0]))
     if not isinstance(calibration, dict) or not isinstance(calibration.get("results"), list):
-        raise ValueError("calibration data must be an object with a 'results' list")
+        raise InputValueError("calibration data must be an object with a 'results' list")
     for i, r in enumerate(calibration["results"]):
         missing = [k for k in CALIBRATION_RESULT_KEYS if not isinstance(r, dict) or k not in r]
         if missing:
-            raise ValueError("calibration result %d lacks %s" % (i, ", ".join(missing)))
+            raise InputValueError("calibration result %d lacks %s" % (i, ", ".join(missing)))
     return calibration

@@ -26,6 +26,7 @@ import os
 import pandas as pd
 
 from analysis.config import params as params_mod
+from analysis.errors import InputFileError, InputValueError
 from analysis.records.io import atomic_write_text
 from analysis.records.schema import (COHESIVE_LAWS, COMPLETED_OUTCOMES, LAW_PARAMETER_NAME, LAWS, NOT_RUN_OUTCOMES,
                                      OUTCOMES, PROTOCOLS, PULLOFF_OUTCOMES, UNSTABLE)
@@ -113,7 +114,7 @@ def find_summaries(runs_dir):
     folders (the runner's ``.batches``).
     """
     if not os.path.isdir(runs_dir):
-        raise OSError("runs directory %r does not exist or is not a directory" % runs_dir)
+        raise InputFileError("runs directory %r does not exist or is not a directory" % runs_dir)
     found = []
     for folder, dirs, files in os.walk(runs_dir):
         dirs[:] = sorted(d for d in dirs if not d.startswith("."))   # .batches etc.: machinery
@@ -342,7 +343,7 @@ def reduce_runs(runs_dir):
     """
     found = find_summaries(runs_dir)
     if not found:
-        raise ValueError("no run summaries (*.json with keys 'law' and 'outcome') under %s" % runs_dir)
+        raise InputValueError("no run summaries (*.json with keys 'law' and 'outcome') under %s" % runs_dir)
     rows = [reduce_summary(path, data, runs_dir, err) for path, data, err in found]
     # run_id is the summary's file stem; where stems repeat (runs/<id>/summary.json) it is the
     # summary's path relative to runs_dir, without '.json'.
@@ -392,14 +393,14 @@ def write_reduced(df, path):
 def read_reduced(path):
     """Read a reduced table written by :func:`write_reduced` (types normalised)."""
     if not os.path.isfile(path):
-        raise OSError("reduced table %r does not exist" % path)
+        raise InputFileError("reduced table %r does not exist" % path)
     try:
         df = pd.read_csv(path, low_memory=False)
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise ValueError("%s: not a readable CSV table: %s" % (path, str(exc).splitlines()[0]))
+        raise InputValueError("%s: not a readable CSV table: %s" % (path, str(exc).splitlines()[0]))
     missing = [c for c in ("run_id", "law", "outcome", "status", "peak_tensile_force_N") if c not in df.columns]
     if missing:
-        raise ValueError("%s: not a reduced table (missing column(s) %s)" % (path, ", ".join(missing)))
+        raise InputValueError("%s: not a reduced table (missing column(s) %s)" % (path, ", ".join(missing)))
     for c in BASE_COLUMNS:
         if c not in df.columns:
             df[c] = None

@@ -9,6 +9,7 @@ area pi (2 R delta).
 """
 import math
 
+from analysis.errors import InputValueError
 from analysis.findings.uncertainty import study_preload_overlap
 from analysis.physics import contact, dmt, inverse, linear_cohesion, references
 
@@ -149,7 +150,9 @@ def export_rows(calibration, p, code, material_modulus_Pa=None):
     """One row per calibrated (law, target) and code entry: code, law, target, model, parameter,
     value, unit, wall_value, convention, warnings, ours (our value)."""
     if code not in CODES:
-        raise ValueError("unknown code %r (choose %s)" % (code, ", ".join(CODES)))
+        raise InputValueError("unknown code %r (choose %s)" % (code, ", ".join(CODES)))
+    if material_modulus_Pa is not None and not (math.isfinite(material_modulus_Pa) and material_modulus_Pa > 0):
+        raise InputValueError("--material-modulus %r: must be a positive modulus in Pa" % material_modulus_Pa)
     rows = []
     for r in calibration["results"]:
         law = r["law"]

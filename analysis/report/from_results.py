@@ -9,6 +9,7 @@ import os
 import warnings
 
 from analysis import figures as fig_mod
+from analysis.errors import InputFileError, InputValueError
 from analysis.findings import convergence as conv_mod
 from analysis.records.calibration import load_calibration
 from analysis.records.reduce import load_table, params_from_table
@@ -35,8 +36,8 @@ def _figures(reduced, runs, redraw, tolerance, df, cal, params, fig_dir, stream)
     if not redraw:
         figs = existing_figures(fig_dir)
         if not any(figs.values()):
-            raise OSError("--no-plot: no figures in %s (draw them with: python -m analysis plot %s --out %s)"
-                          % (fig_dir, reduced, fig_dir))
+            raise InputFileError("--no-plot: no figures in %s (draw them with: python -m analysis plot %s --out %s)"
+                                 % (fig_dir, reduced, fig_dir))
         return figs
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", fig_mod.FigureSkipped)
@@ -55,7 +56,7 @@ def report_from_results(reduced, params, results=None, runs=None, calibration=No
     directory); figures drawn afresh, or with ``redraw=False`` those in ``figures_dir`` embedded.
     Warnings about skipped figures go to ``stream``.  Returns {"markdown", "html"} paths."""
     if not tolerance > 0:
-        raise ValueError("--tolerance %r: must be > 0" % tolerance)
+        raise InputValueError("--tolerance %r: must be > 0" % tolerance)
     df = load_table(reduced)
     results = results or os.path.dirname(os.path.abspath(reduced.rstrip("/\\") or "."))
     cal = load_calibration(calibration) if calibration else None

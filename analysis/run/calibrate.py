@@ -27,6 +27,7 @@ import math
 import sys
 
 from analysis.config.sweep import RunSpec, run_id_for
+from analysis.errors import InputValueError
 from analysis.physics import inverse, references
 from analysis.records.io import atomic_write_json
 from analysis.records.schema import COHESIVE_LAWS, LAW_PARAMETER_KEY, PULLED_OFF
@@ -146,7 +147,7 @@ def calibrate(p, runs_dir, laws=LAWS, targets=None, tolerance=DEFAULT_TOLERANCE,
     ``made``: a list that receives the runner's result of every run made (the caller counts the
     failed ones); a failed run is a point that did not pull off."""
     if not (0 < tolerance < 0.5):
-        raise ValueError("tolerance %r: must lie in (0, 0.5)" % tolerance)
+        raise InputValueError("tolerance %r: must lie in (0, 0.5)" % tolerance)
     targets = targets or named_targets(p)
     cases = [Case(p, law, name, F, tolerance) for law in laws for name, F in targets.items()]
     pending = {id(c): c.first_round() for c in cases}

@@ -17,6 +17,7 @@ import hashlib
 import json
 import os
 
+from analysis.errors import InputError
 from analysis.records.io import atomic_write_json
 
 FILE_NAME = "parameter_set.json"
@@ -26,7 +27,7 @@ BOOKKEEPING = ("simulation.max_wall_time_s",)
 REPLACE_OPTION = "--force-new-parameter-set"
 
 
-class ParameterSetClash(RuntimeError):
+class ParameterSetClash(InputError, RuntimeError):
     """The folder holds the runs of another parameter set."""
 
 

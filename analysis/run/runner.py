@@ -43,6 +43,7 @@ import threading
 import time
 
 from analysis.config.params import ParamsError
+from analysis.errors import InputError
 from analysis.paths import ROOT, YADE_SCRIPTS_DIR, require_source_tree
 from analysis.records import failures
 from analysis.run import identity
@@ -65,7 +66,7 @@ LOG_TAIL_LINES = 20
 LOCK_NAME = ".lock"
 
 
-class RunnerError(RuntimeError):
+class RunnerError(InputError, RuntimeError):
     pass
 
 
