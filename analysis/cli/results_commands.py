@@ -6,7 +6,8 @@ import warnings
 from analysis.findings import convergence
 from analysis import figures
 from analysis.records import reduce
-from analysis.cli.common import CLIError, add_params_options, load_params
+from analysis.cli.common import add_params_options, load_params
+from analysis.errors import InputValueError
 from analysis.report import from_results
 
 
@@ -34,7 +35,7 @@ def cmd_reduce(args, out):
 
 def cmd_convergence(args, out):
     if not args.tolerance > 0:
-        raise CLIError("--tolerance %r: must be > 0 (a relative tolerance, e.g. 0.01)" % args.tolerance)
+        raise InputValueError("--tolerance %r: must be > 0 (a relative tolerance, e.g. 0.01)" % args.tolerance)
     df = reduce.load_table(args.reduced)
     table = convergence.convergence_table(df, args.tolerance)
     summary = convergence.summarise_convergence(table)
