@@ -1,7 +1,8 @@
 """Figures of the study, drawn with matplotlib from the reduced table, the run logs and the
 calibration: the paper's Figs 2a, 2b, 3, 4 (paper), force against overlap from the logs
 (curves), the calibration (calibration), the stability map (stability; drawn by the report's
-stability section).  The shared look is style; which runs are shown, selection.
+stability section).  The shared look is style; which runs are shown is decided in
+analysis.findings (selection, strain).
 
 :func:`make_all_figures` draws every figure of :data:`FIGURE_NAMES`; :data:`CAPTIONS` are the
 report's captions.
@@ -9,9 +10,10 @@ report's captions.
 from analysis.figures.calibration import fig_calibration
 from analysis.figures.curves import fig_force_overlap
 from analysis.figures.paper import fig2a, fig2b, fig3, fig4
-from analysis.figures.selection import params_or_table
-from analysis.findings.ablation import split_conditions
+from analysis.errors import InputValueError
 from analysis.figures.style import FigureSkipped  # noqa: F401  (re-exported: callers catch it)
+from analysis.findings.ablation import split_conditions
+from analysis.findings.selection import params_or_table
 
 #: Figure name -> caption (the report uses these).
 CAPTIONS = {
@@ -56,7 +58,7 @@ def make_all_figures(reduced_df, out_dir, calibration=None, runs_dir=None, param
     names = list(FIGURE_NAMES if not only else only)
     bad = [n for n in names if n not in FIGURE_NAMES]
     if bad:
-        raise ValueError("unknown figure(s) %s (choose from %s)" % (", ".join(bad), ", ".join(FIGURE_NAMES)))
+        raise InputValueError("unknown figure(s) %s (choose from %s)" % (", ".join(bad), ", ".join(FIGURE_NAMES)))
     p = params_or_table(reduced_df, params)
     clean, paper = split_conditions(reduced_df)
     makers = {
