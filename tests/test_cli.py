@@ -2,8 +2,6 @@
 import io
 import json
 import math
-import subprocess
-import sys
 
 import pytest
 import yaml
@@ -12,7 +10,6 @@ from analysis import cli
 from analysis.config import params
 from analysis.physics import references
 
-ROOT = params.ROOT
 
 
 def run(*argv):
@@ -142,15 +139,14 @@ def test_bad_input_gives_one_error_line_and_exit_2(argv, fragment, capsys):
     assert "Traceback" not in err
 
 
-def test_module_entry_point_and_debug_traceback():
-    env_cmd = [sys.executable, "-m", "analysis"]
-    ok = subprocess.run(env_cmd + ["reference", "--law", "linear"], cwd=ROOT, capture_output=True, text=True)
-    assert ok.returncode == 0 and "F_min" in ok.stdout, ok.stderr
-    bad = subprocess.run(env_cmd + ["--debug", "reference", "--set", "particle.radius_m=0"], cwd=ROOT,
-                         capture_output=True, text=True)
-    assert bad.returncode != 0 and "Traceback" in bad.stderr
-    usage = subprocess.run(env_cmd + ["frobnicate"], cwd=ROOT, capture_output=True, text=True)
-    assert usage.returncode == 2 and "invalid choice" in usage.stderr
+def test_module_entry_point_and_debug_traceback(run_cli):
+    ok = run_cli("reference", "--law", "linear")
+    assert ok.returncode == 0 and "F_min" in ok.stdout, "expected exit 0 and F_min, got %d: %s" % (
+        ok.returncode, ok.stderr)
+    bad = run_cli("--debug", "reference", "--set", "particle.radius_m=0")
+    assert bad.returncode != 0 and "Traceback" in bad.stderr, "--debug: expected a traceback, got %r" % bad.stderr
+    usage = run_cli("frobnicate")
+    assert usage.returncode == 2 and "invalid choice" in usage.stderr, "expected exit 2, 'invalid choice'"
 
 
 def test_schema_and_validate_list_every_key():

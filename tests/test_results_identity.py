@@ -12,7 +12,6 @@ The fast tests write the first set's summaries themselves (no YADE); the last on
 import io
 import json
 import os
-import shutil
 
 import pytest
 
@@ -140,9 +139,7 @@ def test_default_run_ids_are_unchanged():
         assert rid in ids, "expected the run id %r; got e.g. %s" % (rid, sorted(ids)[:3])
 
 
-@pytest.mark.yade
-@pytest.mark.skipif(shutil.which("yade") is None, reason="'yade' is not on PATH (apt-get install yade)")
-def test_real_runs_of_two_sets_do_not_mix(tmp_path):
+def test_real_runs_of_two_sets_do_not_mix(tmp_path, yade_exe):
     d = str(tmp_path / "runs")
     glass, lime = _glass(), _limestone()
     runs = sweep.expand(glass)

@@ -21,7 +21,6 @@ import io
 import json
 import math
 import os
-import shutil
 import signal
 import subprocess
 import sys
@@ -36,7 +35,6 @@ from analysis.records.schema import CRASHED, ERROR, EXIT_STATUS, FAILURE_OUTCOME
 from analysis.run import runner
 
 FAULTS_DIR = os.path.join(ROOT, "tests", "fault_injection")
-NO_YADE = pytest.mark.skipif(shutil.which("yade") is None, reason="'yade' is not on PATH (apt-get install yade)")
 R_STAR_M = 25e-6   # the default sphere radius 50 um: R* = R/2
 
 SWEEP = """
@@ -78,13 +76,6 @@ def _assert_right(runs_dir, run_id):
         "%s: expected 3 pi gamma R* = %.6g N, got %r" % (run_id, expected, s["peak_tensile_force_N"])
 
 
-def _cli(*args):
-    """``python -m analysis ARGS`` in a subprocess (the environment as set by the test)."""
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([ROOT, os.environ.get("PYTHONPATH", "")]))
-    return subprocess.run([sys.executable, "-m", "analysis"] + list(args), cwd=ROOT, capture_output=True, text=True,
-                          timeout=600, env=env)
-
-
 # ---------------------------------------------------------------- no YADE ---------------------
 def test_failure_line_counts_failures_by_outcome_and_unstable_apart():
     results = [{"outcome": o} for o in ("pulled-off", "error", "crashed", "error", "unstable", "wall-time",
@@ -109,12 +100,12 @@ def test_failed_records_are_not_done(tmp_path):
         assert s["exit_status"] == EXIT_STATUS[outcome] and s["peak_tensile_force_N"] is None
 
 
-def test_second_study_on_a_locked_folder_stops_at_once_writing_nothing(tmp_path):
+def test_second_study_on_a_locked_folder_stops_at_once_writing_nothing(tmp_path, run_cli):
     results = tmp_path / "results"
     with runner.folder_lock(str(results), "study", "--results-dir"):
         before = sorted((f.name, f.stat().st_mtime_ns, f.read_bytes()) for f in results.iterdir())
-        study = _cli("study", "--profile", "quick", "--results-dir", str(results))
-        run = _cli("run", "--profile", "quick", "--runs-dir", str(results))
+        study = run_cli("study", "--profile", "quick", "--results-dir", str(results))
+        run = run_cli("run", "--profile", "quick", "--runs-dir", str(results))
         after = sorted((f.name, f.stat().st_mtime_ns, f.read_bytes()) for f in results.iterdir())
     assert study.returncode == 2, "the second study: expected exit 2, got %d: %s" % (study.returncode, study.stderr)
     lines = study.stderr.strip().splitlines()
@@ -145,13 +136,12 @@ def test_a_killed_holders_lock_is_released(tmp_path):
 
 # ---------------------------------------------------------------- with YADE -------------------
 @pytest.mark.yade
-@NO_YADE
-def test_a_raising_run_is_its_record_and_the_batch_goes_on(sweep_file, tmp_path, monkeypatch):
+def test_a_raising_run_is_its_record_and_the_batch_goes_on(sweep_file, tmp_path, monkeypatch, run_cli):
     path, p, runs = sweep_file
     runs_dir = str(tmp_path / "runs")
     bad = runs[1].run_id
     _with_faults(monkeypatch, tmp_path, **{"raise": [bad]})
-    proc = _cli("run", "--params", path, "--name", "robust", "--runs-dir", runs_dir, "-j", "1")
+    proc = run_cli("run", "--params", path, "--name", "robust", "--runs-dir", runs_dir, "-j", "1")
     assert proc.returncode == 1, "a failed run: expected exit 1, got %d: %s" % (proc.returncode, proc.stderr[-2000:])
     assert proc.stdout.strip().splitlines()[-1] == ("4 run(s) made, 0 skipped: 1 failed (error 1); "
                                                     "0 unstable (a result, no force)"), proc.stdout
@@ -165,14 +155,13 @@ def test_a_raising_run_is_its_record_and_the_batch_goes_on(sweep_file, tmp_path,
     assert s["params"] == dict(p.with_overrides(list(runs[1].overrides.items()))), "the resolved parameters"
     assert not os.path.exists(os.path.join(runs_dir, bad + ".csv")), "an error record has no log"
     monkeypatch.delenv("COHESIVE_DEM_FAULTS")
-    again = _cli("run", "--params", path, "--name", "robust", "--runs-dir", runs_dir, "-j", "1")
+    again = run_cli("run", "--params", path, "--name", "robust", "--runs-dir", runs_dir, "-j", "1")
     assert again.returncode == 0, "no failed run: expected exit 0, got %d: %s" % (again.returncode, again.stderr)
     assert again.stdout.strip().splitlines()[-1].startswith("1 run(s) made, 3 skipped: none failed"), again.stdout
     _assert_right(runs_dir, bad)
 
 
 @pytest.mark.yade
-@NO_YADE
 def test_killed_batch_process_retries_its_runs_and_records_a_crash(sweep_file, tmp_path, monkeypatch):
     _, p, runs = sweep_file
     runs_dir = str(tmp_path / "runs")
@@ -196,7 +185,6 @@ def test_killed_batch_process_retries_its_runs_and_records_a_crash(sweep_file, t
 
 
 @pytest.mark.yade
-@NO_YADE
 def test_wall_clock_limit_ends_a_run_with_wall_time_and_no_force(tmp_path):
     p = params.load(None, overrides=[("simulation.max_wall_time_s", 1e-6)])
     specs = [sweep.RunSpec("t", {"simulation.law": "jkr", "simulation.dt_fraction": 0.02}, "auto-schedule"),
@@ -214,12 +202,9 @@ def test_wall_clock_limit_ends_a_run_with_wall_time_and_no_force(tmp_path):
 
 
 @pytest.mark.yade
-@NO_YADE
-def test_pulloff_exception_is_one_error_line_and_its_record(tmp_path, monkeypatch):
+def test_pulloff_exception_is_one_error_line_and_its_record(tmp_path, monkeypatch, run_pulloff):
     _with_faults(monkeypatch, tmp_path, **{"raise": ["boom"]})
-    proc = subprocess.run(["yade", "-n", "-x", os.path.join(ROOT, "yade_scripts", "pulloff.py"), "--out",
-                           str(tmp_path), "--run-id", "boom"], cwd=ROOT, capture_output=True, text=True,
-                          env=runner.yade_env())
+    proc = run_pulloff(["--out", str(tmp_path), "--run-id", "boom"], env=runner.yade_env())
     assert proc.returncode == EXIT_STATUS[ERROR], "expected exit %d, got %d: %s" % (
         EXIT_STATUS[ERROR], proc.returncode, proc.stderr)
     errors = [ln for ln in proc.stderr.splitlines() if ln.startswith("Error") or "Traceback" in ln]
@@ -229,10 +214,8 @@ def test_pulloff_exception_is_one_error_line_and_its_record(tmp_path, monkeypatc
     assert s["outcome"] == ERROR and s["params"]["simulation.law"] == "jkr" and s["traceback_tail"]
 
 
-@pytest.mark.yade
-@NO_YADE
-@pytest.mark.skipif(shutil.which("yade-batch") is None, reason="'yade-batch' is not on PATH")
-def test_yade_batch_runner_retries_a_dead_run_then_records_it_crashed(sweep_file, tmp_path, monkeypatch):
+def test_yade_batch_runner_retries_a_dead_run_then_records_it_crashed(sweep_file, tmp_path, monkeypatch,
+                                                                     yade_batch_exe):
     _, p, runs = sweep_file
     runs_dir = str(tmp_path / "runs")
     dead = runs[0].run_id

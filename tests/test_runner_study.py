@@ -10,7 +10,6 @@ import io
 import json
 import math
 import os
-import shutil
 import subprocess
 import textwrap
 
@@ -23,10 +22,7 @@ from analysis.run import runner
 from analysis.run import study
 from analysis.config import sweep
 
-pytestmark = [
-    pytest.mark.yade,
-    pytest.mark.skipif(shutil.which("yade") is None, reason="'yade' is not on PATH (apt-get install yade)"),
-]
+pytestmark = pytest.mark.yade
 
 SMALL_SWEEP = """
 sweeps:

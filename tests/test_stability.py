@@ -9,10 +9,8 @@ cohesion kappa = 3/4 from F = a d^1.5 - b d).  The YADE cases run in ONE process
 (yade_scripts/run_batch.py); the benchmark's code path once in --smoke mode (a few seconds).
 Nothing here is timed.
 """
-import json
 import math
 import os
-import shutil
 import subprocess
 
 import numpy as np
@@ -23,13 +21,10 @@ from analysis.physics import linear_cohesion
 from analysis.numerics import stability
 from analysis.findings import stability as stability_findings
 from analysis.report import stability_section
+from analysis.paths import ROOT
 from numerics import bisect
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-BATCH = os.path.join(ROOT, "yade_scripts", "run_batch.py")
 BENCH = os.path.join(ROOT, "bench", "run_bench.py")
-YADE = shutil.which("yade")
-needs_yade = pytest.mark.skipif(YADE is None, reason="'yade' is not on PATH (Debian: apt-get install yade)")
 
 
 # --------------------------------------------------------------------------------------------
@@ -165,18 +160,11 @@ GUARD_CASES = {
 
 
 @pytest.fixture(scope="module")
-def guard(tmp_path_factory):
-    out = tmp_path_factory.mktemp("guard_runs")
-    spec = out / "batch.json"
-    runs = [{"run_id": k, "overrides": dict(v[0], **{"simulation.log_stride": 1000})} for k, v in GUARD_CASES.items()]
-    spec.write_text(json.dumps({"params": None, "runs": runs}))
-    proc = subprocess.run([YADE, "-n", "-x", BATCH, str(spec), str(out)], cwd=ROOT, capture_output=True, text=True,
-                          timeout=300, env=dict(os.environ, OMP_NUM_THREADS="1"))
-    assert proc.returncode == 0, proc.stderr[-3000:]
-    return {k: json.loads((out / (k + ".json")).read_text()) for k in GUARD_CASES}
+def guard(tmp_path_factory, run_yade_batch):
+    cases = {k: dict(v[0], **{"simulation.log_stride": 1000}) for k, v in GUARD_CASES.items()}
+    return run_yade_batch(cases, tmp_path_factory.mktemp("guard_runs"), timeout=300).summaries
 
 
-@needs_yade
 @pytest.mark.parametrize("case", [k for k, v in GUARD_CASES.items() if v[1] != "stable"])
 def test_guard_fires_at_known_unstable_points(guard, case):
     s = guard[case]
@@ -190,7 +178,6 @@ def test_guard_fires_at_known_unstable_points(guard, case):
         assert "linearised" not in s["outcome_reason"] and s["steps"] > 0, s["outcome_reason"]
 
 
-@needs_yade
 @pytest.mark.parametrize("case", [k for k, v in GUARD_CASES.items() if v[1] != "stable"])
 def test_no_unstable_run_yields_a_force(guard, case):
     s = guard[case]
@@ -199,7 +186,6 @@ def test_no_unstable_run_yields_a_force(guard, case):
         assert s[key] is None, "%s: an unstable run must not report %s, got %r" % (case, key, s[key])
 
 
-@needs_yade
 @pytest.mark.parametrize("case", [k for k, v in GUARD_CASES.items() if v[1] == "stable"])
 def test_guard_does_not_fire_at_stable_points(guard, case):
     s = guard[case]
@@ -215,7 +201,6 @@ def test_guard_does_not_fire_at_stable_points(guard, case):
         assert s["dt_s"] <= s["linearised_dt_crit_s"]["preload"]
 
 
-@needs_yade
 def test_tolerance_sets_the_peak_increment(guard):
     lo, hi = guard["tol1e-4_dtf0.5"], guard["tol1e-7_dtf0.5"]
     # kappa (h/char)^2 = tol: ten times the increment for 1000 times the tolerance
@@ -227,8 +212,7 @@ def test_tolerance_sets_the_peak_increment(guard):
 # --------------------------------------------------------------------------------------------
 # the benchmark's code path (not its timings)
 # --------------------------------------------------------------------------------------------
-@needs_yade
-def test_bench_smoke(tmp_path):
+def test_bench_smoke(tmp_path, yade_exe):
     readme = open(os.path.join(ROOT, "README.md")).read()
     proc = subprocess.run(["/usr/bin/python3", BENCH, "--smoke", "--out", str(tmp_path)], cwd=ROOT,
                           capture_output=True, text=True, timeout=120)

@@ -11,26 +11,18 @@ plate moves at V until the step at whose end the spheres touch, then up at V to 
 above that turning point, then stands.  The turning point is the first step end at or after the
 touch, so between two time steps it moves by less than V dt_max, and so does the final height;
 the retraction, both of whose legs move with the turning point, by less than 2 V dt_max.
-The default (auto) schedule is compared with the committed HEAD (git archive) run by run.
+The default (auto) schedule is compared, run by run and key by key, with the stored reference
+tests/data/constant_speed_reference.json (made from the base commit's code; its provenance and the
+command that regenerates it are in the file and in tests/data/regenerate.py).
 """
 import json
 import math
 import os
-import shutil
-import subprocess
 
 import numpy as np
 import pytest
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-BATCH = os.path.join("yade_scripts", "run_batch.py")
-YADE = shutil.which("yade")
-GIT = shutil.which("git")
-
 pytestmark = pytest.mark.yade
-if YADE is None:
-    pytest.skip("'yade' is not on PATH (Debian: apt-get install yade); the YADE tests need it, the analysis "
-                "tests do not", allow_module_level=True)
 
 V = 0.01            # m/s, plate speed
 TRAVEL = 3e-7       # m, final height above the turning point
@@ -53,31 +45,17 @@ def _cases():
 
 
 CASES = _cases()
-#: default (auto) runs compared with HEAD
-DEFAULT_CASES = {"auto_jkr": {}, "auto_seed": {"simulation.protocol": "seed"},
-                 "auto_linear": {"simulation.law": "linear", "simulation.dt_fraction": 0.4}}
-
-
-def _run_batch(root, cases, out):
-    spec = os.path.join(out, "batch.json")
-    with open(spec, "w") as fh:
-        json.dump({"params": None, "runs": [{"run_id": k, "overrides": v} for k, v in cases.items()]}, fh)
-    proc = subprocess.run([YADE, "-n", "-x", os.path.join(root, BATCH), spec, out], cwd=root, capture_output=True,
-                          text=True, timeout=600, env=dict(os.environ, OMP_NUM_THREADS="1"))
-    assert proc.returncode == 0, "run_batch.py: expected exit 0, got %d\n%s" % (proc.returncode, proc.stderr[-3000:])
-    out_summaries = {}
-    for rid in cases:
-        with open(os.path.join(out, rid + ".json")) as fh:
-            out_summaries[rid] = json.load(fh)
-    return out_summaries
+REFERENCE_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "constant_speed_reference.json")
+with open(REFERENCE_FILE) as _fh:
+    REFERENCE = json.load(_fh)
+#: default (auto) runs compared with the stored reference (the cases are the file's)
+DEFAULT_CASES = REFERENCE["cases"]
 
 
 @pytest.fixture(scope="module")
-def batch(tmp_path_factory):
-    out = str(tmp_path_factory.mktemp("constant_runs"))
-    runs = _run_batch(ROOT, dict(CASES, **DEFAULT_CASES), out)
-    runs["_dir"] = out
-    return runs
+def batch(tmp_path_factory, run_yade_batch):
+    done = run_yade_batch(dict(CASES, **DEFAULT_CASES), tmp_path_factory.mktemp("constant_runs"))
+    return dict(done.summaries, _dir=done.dir)
 
 
 def _log(batch, rid):
@@ -181,27 +159,26 @@ def test_max_steps_is_raised_to_the_planned_run(batch):
     assert s["steps"] > 100 and s["planned_steps"] >= s["steps"]
 
 
-TIMING_KEYS = {"wall_time_s", "loop_time_s", "us_per_step", "summary_path", "log_columns", "params", "params_file"}
+#: documentation of the log's columns, not a record: not compared
+NOT_COMPARED = {"log_columns", "params"}
 
 
-@pytest.mark.skipif(GIT is None or not os.path.isdir(os.path.join(ROOT, ".git")), reason="needs git and a checkout")
-def test_default_schedule_unchanged_against_head(batch, tmp_path):
-    """The auto schedule's summaries equal those of the committed HEAD, key by key (timings, the
-    parameter dump and the column documentation aside; keys HEAD does not have are new)."""
-    head = tmp_path / "head"
-    head.mkdir()
-    archive = subprocess.run([GIT, "-C", ROOT, "archive", "HEAD"], capture_output=True, check=True).stdout
-    subprocess.run(["tar", "-x", "-C", str(head)], input=archive, check=True)
-    out = tmp_path / "out"
-    out.mkdir()
-    before = _run_batch(str(head), DEFAULT_CASES, str(out))
-    for rid in DEFAULT_CASES:
-        old, new = before[rid], batch[rid]
-        for key, value in old.items():
-            if key in TIMING_KEYS:
-                continue
-            assert new.get(key) == value, "%s: summary key %s: HEAD gives %r, the tree %r" % (
-                rid, key, value, new.get(key))
-        for key, value in old["params"].items():
-            assert new["params"][key] == value, "%s: parameter %s: HEAD %r, now %r" % (rid, key, value,
-                                                                                     new["params"][key])
+@pytest.mark.parametrize("rid", sorted(DEFAULT_CASES))
+def test_default_schedule_matches_the_stored_reference(batch, rid):
+    """The auto schedule's summary equals the stored reference key by key, exactly (forces bit
+    for bit; tolerance and provenance: the file's "provenance"); keys the reference does not have
+    are new and not compared.  Regenerate only for an intended change:
+    /usr/bin/python3 tests/data/regenerate.py constant_speed"""
+    old, new = REFERENCE["summaries"][rid], batch[rid]
+    prov = REFERENCE["provenance"]
+    for key, value in old.items():
+        if key in NOT_COMPARED:
+            continue
+        assert key in new, "%s: summary key %s missing; the reference (commit %s) has %r" % (
+            rid, key, prov["commit"][:10], value)
+        assert new[key] == value, "%s: summary key %s: expected %r (reference, commit %s), got %r" % (
+            rid, key, value, prov["commit"][:10], new[key])
+    for key, value in old["params"].items():
+        assert new["params"].get(key) == value, "%s: parameter %s: expected %r (reference), got %r" % (
+            rid, key, value, new["params"].get(key))
+    assert new["outcome"] == "pulled-off", "%s: expected pulled-off, got %s" % (rid, new["outcome"])

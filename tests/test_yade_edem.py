@@ -12,24 +12,13 @@ analysis/:
         total, elastic_force_N the elastic-adhesive part: their difference is F_d.
 Tolerances are stated at each assertion; failure messages give the expected value.
 """
-import json
 import math
 import os
-import shutil
-import subprocess
 
 import numpy as np
 import pytest
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-BATCH = os.path.join(ROOT, "yade_scripts", "run_batch.py")
-YADE = shutil.which("yade")
-
-pytestmark = [
-    pytest.mark.yade,
-    pytest.mark.skipif(YADE is None, reason="'yade' is not on PATH (Debian: apt-get install yade); "
-                                             "the YADE tests need it, the analysis tests do not"),
-]
+pytestmark = pytest.mark.yade
 
 TOL = 1e-4  # simulated peak vs analytic reference, relative (the issue's acceptance)
 NU = 0.25   # params/default.yaml
@@ -51,16 +40,10 @@ CASES = {
 
 
 @pytest.fixture(scope="module")
-def batch(tmp_path_factory):
+def batch(tmp_path_factory, run_yade_batch):
     """All CASES in one YADE process; returns {run_id: summary dict} and "_dir"."""
-    out = tmp_path_factory.mktemp("yade_edem_runs")
-    spec = out / "batch.json"
-    spec.write_text(json.dumps({"params": None, "runs": [{"run_id": k, "overrides": v} for k, v in CASES.items()]}))
-    proc = subprocess.run([YADE, "-n", "-x", BATCH, str(spec), str(out)], cwd=ROOT, capture_output=True,
-                          text=True, timeout=600, env=dict(os.environ, OMP_NUM_THREADS="1"))
-    assert proc.returncode == 0, "run_batch.py: expected exit 0, got %d\n%s" % (proc.returncode, proc.stderr[-3000:])
-    found = {rid: json.loads((out / (rid + ".json")).read_text()) for rid in CASES}
-    return dict(found, _dir=str(out))
+    done = run_yade_batch(CASES, tmp_path_factory.mktemp("yade_edem_runs"))
+    return dict(done.summaries, _dir=done.dir)
 
 
 def _log(batch, rid):

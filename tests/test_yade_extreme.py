@@ -42,14 +42,10 @@ import textwrap
 
 import pytest
 
+from analysis.paths import ROOT
 from numerics import bisect
 
-YADE = shutil.which("yade")
-pytestmark = [pytest.mark.yade, pytest.mark.skipif(
-    YADE is None, reason="'yade' is not on PATH (Debian: apt-get install yade); the YADE extreme-material "
-                         "tests need it, the analysis tests do not")]
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-BATCH = os.path.join(ROOT, "yade_scripts", "run_batch.py")
+pytestmark = pytest.mark.yade
 
 TOL = 1e-4            # the issue's acceptance: simulated peak vs analytic reference, relative
 OVERLAP_LIMIT = 0.75  # docs/physics.md#validity: largest overlap over R
@@ -182,24 +178,11 @@ def expected(o):
 
 # ------------------------------------------------------------------ the batch ----------------
 @pytest.fixture(scope="module")
-def batch(tmp_path_factory):
+def batch(tmp_path_factory, run_yade_batch):
     """All CASES in one YADE process; returns (exit status, {run_id: RUN-RESULT line}, {run_id:
     summary dict or None}, stderr, the runs' folder)."""
-    out = tmp_path_factory.mktemp("yade_extreme")
-    spec = out / "batch.json"
-    spec.write_text(json.dumps({"params": None, "runs": [{"run_id": k, "overrides": v} for k, v in CASES.items()]}))
-    proc = subprocess.run([YADE, "-n", "-x", BATCH, str(spec), str(out)], cwd=ROOT, capture_output=True,
-                          text=True, timeout=600, env=dict(os.environ, OMP_NUM_THREADS="1"))
-    lines = {}
-    for ln in proc.stdout.splitlines():
-        if ln.startswith("RUN-RESULT "):
-            r = json.loads(ln[len("RUN-RESULT "):])
-            lines[r["run_id"]] = r
-    summaries = {}
-    for rid in CASES:
-        path = out / (rid + ".json")
-        summaries[rid] = json.loads(path.read_text()) if path.exists() else None
-    return proc.returncode, lines, summaries, proc.stderr, str(out)
+    done = run_yade_batch(CASES, tmp_path_factory.mktemp("yade_extreme"), check=False)
+    return done.proc.returncode, done.results, done.summaries, done.proc.stderr, done.dir
 
 
 def test_batch_exits_0_with_one_line_per_case(batch):
@@ -278,13 +261,13 @@ SCENE_CHECK = textwrap.dedent("""
 """)
 
 
-def test_plate_normals_come_from_the_plates_geometry(tmp_path):
+def test_plate_normals_come_from_the_plates_geometry(tmp_path, yade_exe):
     """A plate's face normal is its own (flat top plate down, bottom plate up, socket faces up
     into the hole at cos 45 deg), whatever the sphere centre's side, and the contact description
     gives back the seat overlap it was built with."""
     script = tmp_path / "scene_check.py"
     script.write_text(SCENE_CHECK % ROOT)
-    proc = subprocess.run([YADE, "-n", "-x", str(script)], cwd=ROOT, capture_output=True, text=True, timeout=120,
+    proc = subprocess.run([yade_exe, "-n", "-x", str(script)], cwd=ROOT, capture_output=True, text=True, timeout=120,
                           env=dict(os.environ, OMP_NUM_THREADS="1"))
     got = [json.loads(ln[6:]) for ln in proc.stdout.splitlines() if ln.startswith("SCENE ")]
     assert got, "expected the scene check's output, got rc %d\n%s" % (proc.returncode, proc.stderr[-2000:])

@@ -17,25 +17,17 @@ Tolerances are stated at each assertion; failure messages give the expected valu
 import json
 import math
 import os
-import shutil
 import subprocess
 
 import numpy as np
 import pytest
 
+from analysis.paths import ROOT
 from numerics import bisect
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PULLOFF = os.path.join(ROOT, "yade_scripts", "pulloff.py")
-BATCH = os.path.join(ROOT, "yade_scripts", "run_batch.py")
-YADE = shutil.which("yade")
-YADE_BATCH = shutil.which("yade-batch")
 
-pytestmark = [
-    pytest.mark.yade,
-    pytest.mark.skipif(YADE is None, reason="'yade' is not on PATH (Debian: apt-get install yade); "
-                                             "the YADE pull-off tests need it, the analysis tests do not"),
-]
+pytestmark = pytest.mark.yade
 
 TOL = 1e-4  # the issue's acceptance: simulated peak vs analytic reference, relative
 
@@ -84,23 +76,11 @@ CASES = _cases()
 
 
 @pytest.fixture(scope="module")
-def batch(tmp_path_factory):
+def batch(tmp_path_factory, run_yade_batch):
     """All CASES in one YADE process; returns {run_id: summary dict} (read from the files)."""
-    out = tmp_path_factory.mktemp("yade_runs")
-    spec = out / "batch.json"
-    spec.write_text(json.dumps({"params": None,
-                                "runs": [{"run_id": k, "overrides": v} for k, v in CASES.items()]}))
-    proc = subprocess.run([YADE, "-n", "-x", BATCH, str(spec), str(out)], cwd=ROOT, capture_output=True,
-                          text=True, timeout=600, env=dict(os.environ, OMP_NUM_THREADS="1"))
-    assert proc.returncode == 0, "run_batch.py: expected exit 0, got %d\n%s" % (proc.returncode, proc.stderr[-3000:])
-    lines = [json.loads(ln[len("RUN-RESULT "):]) for ln in proc.stdout.splitlines() if ln.startswith("RUN-RESULT ")]
-    assert [ln["run_id"] for ln in lines] == list(CASES), "expected one RUN-RESULT line per case"
-    summaries = {}
-    for rid in CASES:
-        with open(out / (rid + ".json")) as fh:
-            summaries[rid] = json.load(fh)
-    summaries["_dir"] = str(out)
-    return summaries
+    done = run_yade_batch(CASES, tmp_path_factory.mktemp("yade_runs"))
+    assert list(done.results) == list(CASES), "expected one RUN-RESULT line per case, in order"
+    return dict(done.summaries, _dir=done.dir)
 
 
 def _log(batch, rid):
@@ -345,21 +325,15 @@ def test_summary_fields(batch):
 # --------------------------------------------------------------------------------------------
 # The real command line
 # --------------------------------------------------------------------------------------------
-def _yade(args, cwd, exit_after=True, timeout=120, env=None):
-    cmd = [YADE, "-n"] + (["-x"] if exit_after else []) + [PULLOFF] + list(args)
-    return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout, stdin=subprocess.DEVNULL,
-                          env=env or dict(os.environ, OMP_NUM_THREADS="1"))
-
-
 def _result_line(proc):
     lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("RESULT ")]
     assert len(lines) == 1, "expected exactly one RESULT line, got:\n%s\n%s" % (proc.stdout, proc.stderr)
     return dict(item.split("=", 1) for item in lines[0].split()[1:])
 
 
-def test_cli_default_jkr_run_without_x(tmp_path):
+def test_cli_default_jkr_run_without_x(tmp_path, run_pulloff):
     out = tmp_path / "runs"
-    proc = _yade(["--law", "jkr", "--out", str(out)], cwd=ROOT, exit_after=False)
+    proc = run_pulloff(["--law", "jkr", "--out", str(out)], exit_after=False)
     assert proc.returncode == 0, "expected exit 0, got %d:\n%s" % (proc.returncode, proc.stderr[-2000:])
     res = _result_line(proc)
     for key in ("outcome", "peak_tensile_force_N", "reference_force_N", "relative_error", "steps", "wall_time_s"):
@@ -379,10 +353,10 @@ def test_cli_default_jkr_run_without_x(tmp_path):
         assert col in header, "log: expected column %s" % col
 
 
-def test_cli_unstable_time_step(tmp_path):
+def test_cli_unstable_time_step(tmp_path, run_pulloff):
     out = tmp_path / "runs"
-    proc = _yade(["--law", "jkr", "--protocol", "pulloff", "--dt-fraction", "5", "--out", str(out),
-                  "--run-id", "unstable"], cwd=ROOT)
+    proc = run_pulloff(["--law", "jkr", "--protocol", "pulloff", "--dt-fraction", "5", "--out", str(out),
+                        "--run-id", "unstable"])
     assert proc.returncode == 3, "dt_fraction 5: expected exit status 3 (unstable), got %d" % proc.returncode
     res = _result_line(proc)
     assert res["outcome"] == "unstable"
@@ -399,9 +373,9 @@ def test_cli_unstable_time_step(tmp_path):
     (["--set", "jkr.no_such_key=1"], "jkr.no_such_key"),
     (["--set", "jkr.surface_energy_J_m2=-1"], "jkr.surface_energy_J_m2"),
 ])
-def test_cli_bad_input(tmp_path, args, needle):
+def test_cli_bad_input(tmp_path, args, needle, run_pulloff):
     out = tmp_path / "runs"
-    proc = _yade(args + ["--out", str(out)], cwd=ROOT)
+    proc = run_pulloff(args + ["--out", str(out)])
     assert proc.returncode == 2, "%s: expected exit 2, got %d" % (args, proc.returncode)
     errors = [ln for ln in (proc.stdout + proc.stderr).splitlines() if ln.startswith("Error:")]
     assert len(errors) == 1, "expected one 'Error:' line, got %r" % errors
@@ -410,22 +384,21 @@ def test_cli_bad_input(tmp_path, args, needle):
     assert "RESULT" not in proc.stdout
 
 
-def test_cli_help():
-    proc = _yade(["--help"], cwd=ROOT, exit_after=False)
+def test_cli_help(run_pulloff):
+    proc = run_pulloff(["--help"], exit_after=False)
     assert proc.returncode == 0, "--help: expected exit 0, got %d" % proc.returncode
     for opt in ("--params", "--law", "--protocol", "--dt-fraction", "--dt", "--set", "--out"):
         assert opt in proc.stdout, "--help should list %s" % opt
 
 
-@pytest.mark.skipif(YADE_BATCH is None, reason="'yade-batch' is not on PATH")
-def test_yade_batch_table(tmp_path):
+def test_yade_batch_table(tmp_path, yade_batch_exe):
     out = tmp_path / "runs"
     table = tmp_path / "runs.table"
     # Columns are the option names; 'set' holds KEY=VALUE pairs joined by ';'.
     table.write_text("description law protocol dt_fraction out set\n"
                      "tbl_linear_kin 'linear' kinematic 0.25 %s simulation.log_stride=100;linear.energy_density_J_m3=3e5\n"
                      % out)
-    proc = subprocess.run([YADE_BATCH, "-j", "1", "--log", str(tmp_path / "@.log"), str(table), PULLOFF],
+    proc = subprocess.run([yade_batch_exe, "-j", "1", "--log", str(tmp_path / "@.log"), str(table), PULLOFF],
                           cwd=ROOT, capture_output=True, text=True, timeout=180,
                           env=dict(os.environ, OMP_NUM_THREADS="1"))
     assert proc.returncode == 0, "yade-batch: expected exit 0, got %d\n%s" % (proc.returncode, proc.stdout[-2000:])

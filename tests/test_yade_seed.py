@@ -7,27 +7,16 @@ the lower sphere's weight, so the snap-in throws the lower sphere off its socket
 """
 import json
 import math
-import os
-import shutil
-import subprocess
 
 import pytest
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-YADE = shutil.which("yade")
-
-pytestmark = [
-    pytest.mark.yade,
-    pytest.mark.skipif(YADE is None, reason="'yade' is not on PATH (apt-get install yade)"),
-]
+pytestmark = pytest.mark.yade
 
 
-def test_non_adhesive_sockets_lift_the_lower_sphere(tmp_path):
+def test_non_adhesive_sockets_lift_the_lower_sphere(tmp_path, run_pulloff):
     gamma, R = 0.05, 50e-6
-    proc = subprocess.run([YADE, "-n", "-x", os.path.join(ROOT, "yade_scripts", "pulloff.py"), "--law", "jkr",
-                           "--protocol", "seed", "--set", "simulation.socket_adhesion=off",
-                           "--set", "jkr.surface_energy_J_m2=%g" % gamma, "--out", str(tmp_path),
-                           "--run-id", "lift"], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    proc = run_pulloff(["--law", "jkr", "--protocol", "seed", "--set", "simulation.socket_adhesion=off",
+                        "--set", "jkr.surface_energy_J_m2=%g" % gamma, "--out", str(tmp_path), "--run-id", "lift"])
     assert proc.returncode == 0, "expected exit 0 for a lifted-off run, got %d\n%s" % (proc.returncode, proc.stderr[-2000:])
     s = json.loads((tmp_path / "lift.json").read_text())
     assert s["outcome"] == "lifted-off", "expected outcome lifted-off, got %s (%s)" % (s["outcome"], s["outcome_reason"])
@@ -40,10 +29,9 @@ def test_non_adhesive_sockets_lift_the_lower_sphere(tmp_path):
     assert s["peak_tensile_force_N"] > 100 * s["weight_N"], "adhesion must dwarf the weight here"
 
 
-def test_adhesive_sockets_measure_the_pulloff(tmp_path):
-    proc = subprocess.run([YADE, "-n", "-x", os.path.join(ROOT, "yade_scripts", "pulloff.py"), "--law", "jkr",
-                           "--protocol", "seed", "--set", "simulation.socket_adhesion=on", "--out", str(tmp_path),
-                           "--run-id", "seated"], cwd=ROOT, capture_output=True, text=True, timeout=300)
+def test_adhesive_sockets_measure_the_pulloff(tmp_path, run_pulloff):
+    proc = run_pulloff(["--law", "jkr", "--protocol", "seed", "--set", "simulation.socket_adhesion=on",
+                        "--out", str(tmp_path), "--run-id", "seated"])
     assert proc.returncode == 0, proc.stderr[-2000:]
     s = json.loads((tmp_path / "seated.json").read_text())
     Fc = 3 * math.pi * 0.05 * 25e-6
