@@ -79,8 +79,38 @@ def test_allow_implausible_in_the_yaml(tmp_path):
         params.load(str(f))
 
 
-@pytest.mark.parametrize("profile", ["default", "quick", "paper"])
+#: runs of the shipped profiles, counted by hand from the YAML.  quick: jkr_surface_energy 2
+#: protocols x 5 gammas x 2 dt = 20, jkr_time_step 3, linear_energy_density 2 x 3 x 2 = 12, seed_lift,
+#: dmt and hertz 1 each, paper_conditions 2 x 2 = 4: 42, less the 2 runs (170 J/m2, pulloff, dt 0.02
+#: and 0.2) jkr_time_step shares with jkr_surface_energy.  paper: surface energy 14 x 7 = 98, time
+#: step 9 of which 7 shared, linear 6 x 7 = 42, six "full minus" ablations and "clean" 7 x 24, the
+#: "full" ablation 24 all shared with the surface-energy grid, five "clean plus" 5 x 24, read-out
+#: travel 6 x 2 = 12: 98 + 2 + 42 + 168 + 120 + 12.
+PROFILE_RUNS = {"quick": 42 - 2, "paper": 98 + 2 + 42 + 168 + 120 + 12}
+
+
+@pytest.mark.parametrize("profile", ["quick", "paper"])
 def test_profiles_and_their_sweeps_are_plausible(profile):
     p = params.load(None, profile=profile)
-    for r in sweep.expand(p):
-        p.with_overrides(list(r.overrides.items()))   # raises ParamsError on an implausible grid value
+    runs = sweep.expand(p)
+    assert len(runs) == PROFILE_RUNS[profile], "%s: expected %d runs (counted from the YAML), got %d" % (
+        profile, PROFILE_RUNS[profile], len(runs))
+    assert len({r.run_id for r in runs}) == len(runs), "%s: expected %d distinct run ids" % (profile, len(runs))
+    for r in runs[:: max(1, len(runs) // 20)]:
+        q = p.with_overrides(list(r.overrides.items()))
+        for key, value in r.overrides.items():
+            assert q[key] == value, "%s %s: expected %s = %r resolved, got %r" % (profile, r.run_id, key, value, q[key])
+
+
+def test_a_sweep_with_an_implausible_grid_value_is_refused(tmp_path):
+    """A profile extending quick whose sweep has gamma = 1e4 J/m2 (plausible up to 1e3): refused at
+    expansion, one line naming the file, the sweep, the key, the value and the range."""
+    f = tmp_path / "odd.yaml"
+    f.write_text("extends: %s\nprofile: odd\nsweeps:\n  odd:\n    set: {simulation.law: jkr}\n    grid:\n"
+                 "      jkr.surface_energy_J_m2: [0.05, 1.0e+4]\n" % params.load(None, profile="quick").path)
+    p = params.load(str(f))
+    with pytest.raises(params.ParamsError) as exc:
+        sweep.expand(p)
+    lines = exc.value.lines
+    want = ("%s: sweeps.odd:" % f, "jkr.surface_energy_J_m2 = 10000 J/m2", "[1e-06, 1e+03] J/m2")
+    assert len(lines) == 1 and all(w in lines[0] for w in want), "expected one line with %s, got %s" % (want, lines)

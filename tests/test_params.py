@@ -135,7 +135,48 @@ def test_set_without_equals_sign():
     assert "expected KEY=VALUE" in errors_of(DEFAULT, overrides=["particle.radius_m"])[0]
 
 
+#: every shipped parameter file, with values stated in it (read off the YAML by eye): the profile
+#: name, and (key, value) pairs the resolved parameters must carry, inherited or set there
+SHIPPED = {
+    "default.yaml": ("default", [("particle.radius_m", 50e-6), ("jkr.surface_energy_J_m2", 0.05),
+                                 ("simulation.speed_schedule", "auto")]),
+    "quick.yaml": ("quick", [("particle.radius_m", 50e-6), ("material.porosity", 0.2986)]),
+    "paper.yaml": ("paper", [("simulation.plate_speed_m_s", 0.05), ("simulation.plate_travel_m", 5.0e-5),
+                             ("particle.radius_m", 50e-6)]),
+    os.path.join("templates", "powder.yaml"): ("mypowder", [("material.cohesion_Pa", 450.0), ("particle.radius_m", 10.0e-6),
+                                                         ("material.porosity", 0.55)]),
+}
+
+
 def test_all_shipped_files_validate():
-    for name in sorted(os.listdir(params.PARAMS_DIR)):
-        if name.endswith(".yaml"):
-            params.load(os.path.join(params.PARAMS_DIR, name))
+    found = sorted(os.path.relpath(os.path.join(d, f), params.PARAMS_DIR)
+                   for d, _, files in os.walk(params.PARAMS_DIR) for f in files if f.endswith(".yaml"))
+    assert found == sorted(SHIPPED), "expected the shipped files %s, found %s: state what a new one holds" % (
+        sorted(SHIPPED), found)
+    for name, (profile, values) in SHIPPED.items():
+        p = params.load(os.path.join(params.PARAMS_DIR, name))
+        assert p.profile == profile, "%s: expected profile %r, got %r" % (name, profile, p.profile)
+        for key, value in values:
+            assert p[key] == value, "%s: expected %s = %r, got %r" % (name, key, value, p[key])
+
+
+@pytest.mark.parametrize("name", ["default.yaml", "quick.yaml", "paper.yaml"])
+def test_a_shipped_file_with_one_bad_value_is_refused(tmp_path, name):
+    """The shipped file, copied beside its parents with the plate speed made negative: refused,
+    one line naming the copy, the key and the value."""
+    src = os.path.join(params.PARAMS_DIR, name)
+    for f in os.listdir(params.PARAMS_DIR):
+        if f.endswith(".yaml"):
+            (tmp_path / f).write_text(open(os.path.join(params.PARAMS_DIR, f)).read())
+    bad = tmp_path / name
+    text = open(src).read()
+    if "\nsimulation:\n" in text:
+        text = text.replace("\nsimulation:\n", "\nsimulation:\n  plate_speed_m_s: -1.0\n", 1)
+        text = text.replace("  plate_speed_m_s: 0.05 ", "  # was 0.05 ", 1)
+    else:
+        text += "\nsimulation:\n  plate_speed_m_s: -1.0\n"
+    bad.write_text(text)
+    lines = errors_of(str(bad))
+    assert len(lines) == 1, "expected one error line, got %s" % lines
+    assert lines[0].startswith(str(bad) + ": ") and "simulation.plate_speed_m_s = -1.0: must be > 0" in lines[0], \
+        "expected '%s: ... simulation.plate_speed_m_s = -1.0: must be > 0', got %r" % (bad, lines[0])
