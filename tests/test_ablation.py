@@ -33,21 +33,71 @@ def test_reference_configurations():
     assert ablation.configuration_of(dict(row(CLEAN_PARAMS), law="linear")) is None
 
 
-@pytest.mark.parametrize("factor", ablation.FACTORS, ids=[f[0] for f in ablation.FACTORS])
-def test_one_factor_off_from_full(factor):
-    name, key = factor[0], factor[1]
+#: each factor's key, and the label the table gives the configuration with it changed (written
+#: out here: the ablation table's row names)
+FULL_MINUS = {
+    "jkr.variant": "EDEM-faithful - V1 gap attraction",
+    "simulation.restitution": "EDEM-faithful - damping",
+    "simulation.speed_schedule": "EDEM-faithful - constant plate speed",
+    "simulation.output_interval_s": "EDEM-faithful - output interval",
+    "simulation.protocol": "EDEM-faithful - free lower sphere",
+    "simulation.socket_adhesion": "EDEM-faithful - particle-plate adhesion",
+}
+CLEAN_PLUS = {
+    "jkr.variant": "clean pull-off + V1 gap attraction",
+    "simulation.restitution": "clean pull-off + damping",
+    "simulation.speed_schedule": "clean pull-off + constant plate speed",
+    "simulation.output_interval_s": "clean pull-off + output interval",
+    "simulation.protocol": "clean pull-off + free lower sphere",   # seed with adhesive sockets
+}
+
+
+@pytest.mark.parametrize("key", sorted(FULL_MINUS))
+def test_one_factor_off_from_full(key):
     params = dict(FULL_PARAMS, **{key: OFF_VALUE[key]})
-    expected = "%s - %s" % (ablation.FULL, name)
-    assert ablation.configuration_of(row(params)) == expected, "expected %r" % expected
+    assert ablation.configuration_of(row(params)) == FULL_MINUS[key], "expected %r" % FULL_MINUS[key]
 
 
-@pytest.mark.parametrize("factor", [f for f in ablation.FACTORS if f[0] not in ablation.NOT_IN_CLEAN],
-                         ids=lambda f: f[0])
-def test_one_factor_on_from_clean(factor):
-    name, key = factor[0], factor[1]
+@pytest.mark.parametrize("key", sorted(CLEAN_PLUS))
+def test_one_factor_on_from_clean(key):
     params = dict(CLEAN_PARAMS, **{key: ON_VALUE[key]})
-    expected = "%s + %s" % (ablation.CLEAN, name)
-    assert ablation.configuration_of(row(params)) == expected, "expected %r" % expected
+    assert ablation.configuration_of(row(params)) == CLEAN_PLUS[key], "expected %r" % CLEAN_PLUS[key]
+
+
+#: the paper profile's ablation sweeps (params/paper.yaml, by their descriptions) and the label
+#: each run of theirs must get
+PAPER_SWEEPS = {
+    "ablation_full": "EDEM-faithful",
+    "ablation_full_minus_v1": FULL_MINUS["jkr.variant"],
+    "ablation_full_minus_damping": FULL_MINUS["simulation.restitution"],
+    "ablation_full_minus_constant_speed": FULL_MINUS["simulation.speed_schedule"],
+    "ablation_full_minus_output_interval": FULL_MINUS["simulation.output_interval_s"],
+    "ablation_full_minus_free_lower_sphere": FULL_MINUS["simulation.protocol"],
+    "ablation_full_minus_plate_adhesion": FULL_MINUS["simulation.socket_adhesion"],
+    "ablation_clean": "clean pull-off",
+    "ablation_clean_plus_v1": CLEAN_PLUS["jkr.variant"],
+    "ablation_clean_plus_damping": CLEAN_PLUS["simulation.restitution"],
+    "ablation_clean_plus_constant_speed": CLEAN_PLUS["simulation.speed_schedule"],
+    "ablation_clean_plus_output_interval": CLEAN_PLUS["simulation.output_interval_s"],
+    "ablation_clean_plus_free_lower_sphere": CLEAN_PLUS["simulation.protocol"],
+}
+
+
+def test_paper_profile_ablation_runs_get_their_sweeps_label():
+    """Every run of the paper profile's ablation sweeps, its parameters resolved as a YADE run
+    resolves them, is labelled as its sweep's description says (24 runs each: 6 gammas x 4 dt)."""
+    from analysis.config import params as params_mod, sweep
+    p = params_mod.load(None, profile="paper")
+    labelled = {}
+    for r in sweep.expand(p):
+        q = p.with_overrides(list(r.overrides.items()))
+        got = ablation.configuration_of(dict({"param." + k: v for k, v in q.items()}, law=q["simulation.law"]))
+        for name in r.sweeps:
+            if name in PAPER_SWEEPS:
+                assert got == PAPER_SWEEPS[name], "%s (sweep %s): expected %r, got %r" % (
+                    r.run_id, name, PAPER_SWEEPS[name], got)
+                labelled[name] = labelled.get(name, 0) + 1
+    assert labelled == {name: 24 for name in PAPER_SWEEPS}, "expected 24 runs in each ablation sweep, got %s" % labelled
 
 
 def test_two_factors_changed_belong_to_no_configuration():

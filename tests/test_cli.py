@@ -97,13 +97,33 @@ def test_targets_reproduce_table1_to_three_figures():
     assert float("%.3g" % rows["F_vdW2_N"]["force_N"]) == 6.77e-6, rows["F_vdW2_N"]["force_N"]
 
 
+def inverted_by_hand(law, F, v):
+    """The law parameter giving the pull-off force F, the closed forms of expected_reference_force
+    solved for it by hand: JKR gamma = F / (3 pi R*), DMT gamma = F / (4 pi R*), linear cohesion
+    k = (3 F E*^2 R* / (2 pi^3 R^3))^(1/3); and d ln F / d ln(parameter): 1, 1, 3."""
+    E_eff, R_eff = v["E"] / (2.0 * (1.0 - v["nu"] ** 2)), v["R"] / 2.0
+    return {"jkr": (F / (3.0 * math.pi * R_eff), 1.0), "dmt": (F / (4.0 * math.pi * R_eff), 1.0),
+            "linear": ((3.0 * F * E_eff ** 2 * R_eff / (2.0 * math.pi ** 3 * v["R"] ** 3)) ** (1.0 / 3.0), 3.0)}[law]
+
+
+#: the targets: Table 1's two van der Waals forces (3 s.f., Lupo et al. 2019) and a force in newtons
+TARGETS = {"F_vdW1": 1.07e-6, "F_vdW2": 6.77e-6, "3e-6": 3e-6}
+
+
 @pytest.mark.parametrize("law", ["jkr", "linear", "dmt"])
-@pytest.mark.parametrize("target", ["F_vdW1", "F_vdW2", "3e-6"])
-def test_invert_round_trips_through_the_forward_reference(law, target):
+@pytest.mark.parametrize("target", sorted(TARGETS))
+def test_invert_gives_the_hand_inverted_parameter(law, target):
     code, text = run("invert", "--law", law, "--force", target, "--json")
-    assert code == 0
+    assert code == 0, "expected exit 0, got %r" % code
     data = json.loads(text)
-    assert data["reference_force_check_N"] == pytest.approx(data["target_force_N"], rel=1e-12), data
+    F = data["target_force_N"]
+    assert float("%.3g" % F) == TARGETS[target], "target %s: expected %.3g N, got %r" % (target, TARGETS[target], F)
+    expected, slope = inverted_by_hand(law, F, default_file_values())
+    assert data["parameter"] == pytest.approx(expected, rel=1e-12), \
+        "%s, %s: expected %s = %r (closed form solved by hand), got %r" % (
+            law, target, data["parameter_name"], expected, data["parameter"])
+    assert data["sensitivity_dlnF_dlnparam"] == pytest.approx(slope, rel=1e-9), \
+        "%s: expected d ln F / d ln p = %g, got %r" % (law, slope, data["sensitivity_dlnF_dlnparam"])
 
 
 def test_invert_preload_limited_linear():

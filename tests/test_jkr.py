@@ -161,14 +161,33 @@ def test_pulloff_independent_of_modulus_and_physics_md_numbers():
 # --------------------------------------------------------------------------------------------
 # Closed forms vs numerics over the whole grid
 # --------------------------------------------------------------------------------------------
+# Maugis (2000), Contact, Adhesion and Rupture of Elastic Solids, ch. 5 (JKR), in his reduced
+# variables: A = a / (pi w R^2 / K)^(1/3), P = F / (pi w R), D = delta / (pi^2 w^2 R / K^2)^(1/3),
+# with K = 4 E* / 3 and the work of adhesion w = 2 gamma (Lupo's gamma is per surface); the
+# curve is P = A^3 - sqrt(6 A^3), D = A^2 - (2/3) sqrt(6 A), the same for every material.
+MAUGIS_POINTS = {  # A: (P, D), by hand from the reduced curve
+    1.0: (1.0 - math.sqrt(6.0), 1.0 - 2.0 / 3.0 * math.sqrt(6.0)),       # -1.449489742783178, -0.632993161855452
+    1.5 ** (1.0 / 3.0): (-1.5, 1.5 ** (2.0 / 3.0) - 2.0 / 3.0 * math.sqrt(6.0) * 1.5 ** (1.0 / 6.0)),  # force minimum
+    6.0 ** (1.0 / 3.0): (0.0, 6.0 ** (2.0 / 3.0) - 2.0 / 3.0 * 6.0 ** (2.0 / 3.0)),  # F = 0: P = 0, D = 6^(2/3) / 3
+    2.0: (8.0 - 4.0 * math.sqrt(3.0), 4.0 - 4.0 / math.sqrt(3.0)),
+}
+
+
 @pytest.mark.parametrize("g,R,E", GRID)
-def test_eqs_4_5_as_printed(g, R, E):
+def test_curve_collapses_onto_maugis_reduced_jkr_curve(g, R, E):
+    """The module's F(a), delta(a) in Maugis' reduced variables: his curve at four hand-evaluated
+    points (rel 1e-12, the reduction costs a few ulps), and the force minimum P = -1.5 at
+    A = 1.5^(1/3)."""
     c = JKRCurve(g, E, R)
-    n = numerics(g, E, R)
-    a = np.linspace(0.0, n.a_hi, 7)
-    np.testing.assert_allclose(c.force_of_radius(a), F_eq4(a, g, E, R), rtol=1e-13, atol=1e-13 * n.F_c)
-    np.testing.assert_allclose(c.overlap_of_radius(a), d_eq5(a, g, E, R), rtol=1e-13,
-                               atol=1e-13 * abs(n.delta_min))
+    w, K = 2.0 * g, 4.0 * E / 3.0
+    a_unit, F_unit, d_unit = (math.pi * w * R * R / K) ** (1 / 3), math.pi * w * R, (math.pi ** 2 * w * w * R / K ** 2) ** (1 / 3)
+    for A, (P, D) in MAUGIS_POINTS.items():
+        got_P = float(c.force_of_radius(A * a_unit)) / F_unit
+        got_D = float(c.overlap_of_radius(A * a_unit)) / d_unit
+        assert got_P == pytest.approx(P, rel=1e-12, abs=1e-12), "A = %.6g: expected P = %r (Maugis), got %r" % (A, P, got_P)
+        assert got_D == pytest.approx(D, rel=1e-12), "A = %.6g: expected D = %r (Maugis), got %r" % (A, D, got_D)
+    assert c.pulloff_force / F_unit == pytest.approx(1.5, rel=1e-12), \
+        "expected the pull-off 1.5 pi w R* (Maugis), got %r pi w R*" % (c.pulloff_force / F_unit)
 
 
 @pytest.mark.parametrize("g,R,E", GRID)
