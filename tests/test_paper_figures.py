@@ -3,6 +3,7 @@ runs in the table): drawn apart from the clean pull-off ones, from the total per
 import os
 import sys
 
+import matplotlib.figure
 import pytest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -40,8 +41,39 @@ def test_conditions_are_split_and_the_paper_force_is_the_total_peak(mixed):
             "the paper figures must show the total per-step peak (1e-6 gamma N here)"
 
 
-def test_paper_condition_figures_are_drawn_beside_the_clean_ones(mixed, tmp_path):
-    _, df = mixed
-    figs = figures.make_all_figures(df, str(tmp_path), only=["fig2a", "fig2a_paper"])
+@pytest.fixture(scope="module")
+def plotted(mixed):
+    """fig2a and fig2a_paper drawn, and what they plot read back: {name: {line label: (x, y)}},
+    taken from the matplotlib figures as they are saved (matplotlib's Figure.savefig, not
+    analysis/)."""
+    root, df = mixed
+    out = {}
+    real = matplotlib.figure.Figure.savefig
     for name in ("fig2a", "fig2a_paper"):
+        seen = out[name] = {}
+
+        def savefig(fig, *args, **kwargs):
+            for ax in fig.axes:
+                for line in ax.get_lines():
+                    seen[line.get_label()] = (list(line.get_xdata()), list(line.get_ydata()))
+            return real(fig, *args, **kwargs)
+        with pytest.MonkeyPatch.context() as mp:
+            mp.setattr(matplotlib.figure.Figure, "savefig", savefig)
+            figs = figures.make_all_figures(df, str(root / name), only=[name])
         assert figs[name] and all(os.path.isfile(p) for p in figs[name]), "%s not written: %s" % (name, figs)
+    return out
+
+
+@pytest.mark.parametrize("dt_label, dt", [("2 %", 0.02), ("20 %", 0.2)])
+def test_paper_condition_figures_are_drawn_beside_the_clean_ones(mixed, plotted, dt_label, dt):
+    """fig2a plots the clean runs' peak (the reduced table's peak_tensile_force_N), fig2a_paper the
+    paper-condition runs' total per-step peak, 1e-6 gamma N as written, at gamma = 100, 170, 300."""
+    _, df = mixed
+    label = r"simulated, $\Delta t$ = %s of $\Delta t_R$" % dt_label
+    clean = df[df["run_id"].str.startswith("clean_") & (df["dt_fraction"] == dt)].sort_values("parameter")
+    for name, want in (("fig2a", list(clean["peak_tensile_force_N"])), ("fig2a_paper", [1e-4, 1.7e-4, 3e-4])):
+        lines = plotted[name]
+        assert label in lines, "%s: expected a line %r, got %s" % (name, label, sorted(lines))
+        x, y = lines[label]
+        assert x == [100.0, 170.0, 300.0], "%s: expected gamma = 100, 170, 300 J/m2 plotted, got %s" % (name, x)
+        assert y == pytest.approx(want, rel=1e-12), "%s, dt %s: expected forces %s N, got %s" % (name, dt_label, want, y)
