@@ -203,6 +203,35 @@ def written_report(study):
     return res, paths, md, page
 
 
+LAW_WORDS = {"jkr": "JKR", "linear": "linear cohesion"}
+PAPER_DT_PERCENT = {"jkr": "2", "linear": "2.5"}   # Lupo et al. (2019): the steps the paper says are needed
+
+
+def _percent(fraction):
+    return "%g" % (100.0 * fraction)
+
+
+@pytest.mark.parametrize("law, protocol", [("jkr", "pulloff"), ("jkr", "seed"), ("linear", "pulloff"),
+                                           ("linear", "seed")])
+def test_time_step_section_states_the_convergence_tables_numbers(study, written_report, law, protocol):
+    """The report's time-step bullet of a law and protocol: its group count, the largest step every
+    group converged at and the first divergent step are those of the convergence table, and it
+    quotes the paper's step (2 % JKR, 2.5 % linear cohesion)."""
+    _, _, md, _ = written_report
+    section = md[md.index("### Time step: 2 % and 2.5 %"):]
+    bullets = [ln for ln in section.splitlines() if ln.startswith("- %s, protocol %s:" % (LAW_WORDS[law], protocol))]
+    assert len(bullets) == 1, "expected one bullet for %s %s, got %s" % (law, protocol, bullets)
+    t = report_command.convergence_findings(study["df"], 1e-2)["table"]
+    g = t[(t["law"] == law) & (t["protocol"] == protocol)]
+    want = ["in all %d groups" % len(g), "for every dt <= %s %% of dt_R" % _percent(g["largest_converged_dt_fraction"].min()),
+            "the paper says %s %% is needed" % PAPER_DT_PERCENT[law]]
+    divergent = g["first_divergent_dt_fraction"].dropna()
+    if len(divergent):
+        want.append("first leaves that band at %s %%" % _percent(divergent.min()))
+    for text in want:
+        assert text in bullets[0], "expected %r (from the convergence table) in: %s" % (text, bullets[0])
+
+
 def test_report_has_the_calibrated_values(study, written_report):
     _, _, md, page = written_report
     for r in study["cal"]["results"]:
@@ -242,7 +271,6 @@ def test_report_says_where_it_differs_from_the_paper(study, written_report):
     assert "3πγR\\*" in md and "eq (8)" in md and "1.5πγR\\*" in md, "the factor of two must be discussed"
     assert "orders of magnitude" in md
     assert "%.3g N" % s["weight_N"] in md, "the seed section must compare with the weight %.3g N" % s["weight_N"]
-    assert "2 %" in md and "2.5 %" in md, "the time-step claims must be discussed"
     # the synthetic pull-offs reproduce 3 pi gamma R* (x dt error), not eq (8)
     m = re.search(r"median ([0-9.]+)\), i\.e\. ([0-9.]+) × the eq \(8\)", md)
     assert m and abs(float(m.group(1)) - 1.0) < 0.02 and abs(float(m.group(2)) - 2.0) < 0.05, \
