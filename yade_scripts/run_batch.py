@@ -28,8 +28,8 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(sys.argv[0]))
 from yade_scripts import bootstrap, driver  # noqa: E402
 from yade_scripts.runid import default_run_id  # noqa: E402
 from analysis.config import params as params_mod  # noqa: E402
-from analysis.records import failures  # noqa: E402
-from analysis.records.schema import ERROR, EXIT_USAGE, HEADLINE, RESULT_PREFIX, START_PREFIX  # noqa: E402
+from analysis.records import batches, failures  # noqa: E402
+from analysis.records.schema import ERROR, EXIT_USAGE, HEADLINE  # noqa: E402
 
 
 def _pairs(overrides):
@@ -54,13 +54,13 @@ def main(argv):
     base = _pairs(batch.get("base_overrides"))
     params_path = batch.get("params")
     for r in runs:
-        sys.stdout.write(START_PREFIX + json.dumps(r.get("run_id")) + "\n")
+        sys.stdout.write(batches.start_line(r.get("run_id")))
         sys.stdout.flush()
         s = run_one(params_path, base + list((r.get("overrides") or {}).items()), r.get("run_id"), out_dir)
         line = {k: s.get(k) for k in HEADLINE}
         if s.get("outcome") == ERROR:
             line["outcome_reason"] = s.get("outcome_reason")
-        sys.stdout.write(RESULT_PREFIX + json.dumps(line) + "\n")
+        sys.stdout.write(batches.result_line(line))
         sys.stdout.flush()
     return 0
 

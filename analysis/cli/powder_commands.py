@@ -8,7 +8,9 @@ import sys
 
 from analysis.cli.common import CLIError, add_params_options, load_params
 from analysis.findings import uncertainty as unc
+from analysis.records import summaries
 from analysis.records.io import atomic_write_json
+from analysis.records.parameter_set import params_file_of
 from analysis.report import export as export_mod
 
 LEVEL_HEADER = "".join("%12s" % ("p%g" % q) for q in unc.PERCENTILES)
@@ -55,8 +57,7 @@ def _verify(p, result, out_dir, out):
     out.write("Verification (pull-off runs at the percentile parameters, file's E and R):\n")
     rows = []
     for (law, target, level, value), spec in specs:
-        with open(runner.summary_path(runs_dir, spec.run_id)) as fh:
-            s = json.load(fh)
+        s = summaries.read_run(runs_dir, spec.run_id)
         expected = unc.expected_force(p, law, value)
         sim = s.get("peak_tensile_force_N")
         rel = None if sim is None else sim / expected - 1.0
@@ -87,16 +88,6 @@ def cmd_uncertainty(args, out):
     out.write("Wrote %s%s\n" % (path, "".join(", " + x for x in paths)))
 
 
-def _params_of_results(folder):
-    """The parameter file a results folder was made from (its parameter_set.json), or None."""
-    try:
-        with open(os.path.join(folder, "parameter_set.json"), encoding="utf-8") as fh:
-            path = json.load(fh).get("params_file")
-    except (OSError, ValueError, AttributeError):
-        return None
-    return path if path and os.path.isfile(path) else None
-
-
 def cmd_export(args, out):
     from analysis.records.calibration import load_calibration
     path = args.calibration or os.path.join(args.results_dir, "calibration.json")
@@ -105,7 +96,7 @@ def cmd_export(args, out):
                        % path)
     if not (args.params or args.profile):
         # the calibration's own material: the parameter file its results folder was made from
-        args.params = _params_of_results(os.path.dirname(os.path.abspath(path)))
+        args.params = params_file_of(os.path.dirname(os.path.abspath(path)))
     p = load_params(args)
     rows = export_mod.export_rows(load_calibration(path), p, args.code, args.material_modulus)
     if args.json:

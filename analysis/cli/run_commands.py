@@ -2,17 +2,44 @@
 
 ``run`` and ``study`` exit 1 when some run failed (error, crashed, wall-time:
 analysis.records.schema.FAILURE_OUTCOMES; unstable and the other outcomes are results), 2 on bad
-input or a results folder in use by another study (nothing written), 0 otherwise.
+input or a results folder in use by another study (nothing written), 130 when interrupted
+(Ctrl-C: one line saying what was kept and how to resume, the YADE processes ended), 0 otherwise.
 """
+import contextlib
 import json
 import math
 import os
+import signal
 import sys
 
 from analysis.cli.common import CLIError, add_output_options, add_params_options, load_params
 
 #: Exit status of ``run`` and ``study`` when some run failed.
 EXIT_FAILED_RUNS = 1
+
+
+def interrupted_line(folders):
+    """The one line of an interrupted run or study: the run records kept in ``folders`` and how
+    to resume."""
+    from analysis.records.summaries import run_ids
+    kept = ", ".join("%d in %s" % (len(run_ids(f)), f) for f in folders)
+    return ("Interrupted: its YADE processes are ended; the run records kept (%s) are reused: "
+            "the same command resumes, skipping the finished runs" % kept)
+
+
+@contextlib.contextmanager
+def _interruptible(folders, status):
+    """Ctrl-C in the block: end the YADE processes it started (analysis.run.processes), write
+    :func:`interrupted_line` to stderr and set ``status["code"]`` to 130, with no traceback."""
+    try:
+        yield
+    except KeyboardInterrupt:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)   # a second Ctrl-C does not cut the cleanup short
+        from analysis.run import errors, processes
+        processes.end_all()
+        sys.stderr.write(interrupted_line(folders) + "\n")
+        sys.stderr.flush()
+        status["code"] = errors.EXIT_INTERRUPTED
 
 
 def cmd_sweep(args, out):
@@ -41,11 +68,15 @@ def cmd_run(args, out):
     from analysis.config import sweep
     p = load_params(args)
     runs = sweep.expand(p, args.name or None)
-    results, skipped = runner.run(p, runs, os.path.abspath(args.runs_dir), jobs=args.jobs, force=args.force,
-                                  mode=args.runner, stream=sys.stderr, scheduler=args.scheduler,
-                                  new_parameter_set=args.force_new_parameter_set)
-    out.write(runner.failure_line(results, skipped) + "\n")
-    return EXIT_FAILED_RUNS if runner.failure_counts(results) else 0
+    runs_dir = os.path.abspath(args.runs_dir)
+    status = {}
+    with _interruptible([runs_dir], status):
+        results, skipped = runner.run(p, runs, runs_dir, jobs=args.jobs, force=args.force,
+                                      mode=args.runner, stream=sys.stderr, scheduler=args.scheduler,
+                                      new_parameter_set=args.force_new_parameter_set)
+        out.write(runner.failure_line(results, skipped) + "\n")
+        status["code"] = EXIT_FAILED_RUNS if runner.failure_counts(results) else 0
+    return status["code"]
 
 
 def cmd_calibrate(args, out):
@@ -63,7 +94,8 @@ def cmd_calibrate(args, out):
                                targets=targets, tolerance=args.tolerance, jobs=args.jobs, force=args.force,
                                stream=sys.stderr, new_parameter_set=args.force_new_parameter_set)
     if args.output:
-        calibrate.write_calibration(data, args.output)
+        from analysis.records.calibration import write_calibration
+        write_calibration(data, args.output)
     if args.json:
         json.dump(data, out, indent=2)
         out.write("\n")
@@ -77,10 +109,15 @@ def cmd_calibrate(args, out):
 def cmd_study(args, out):
     from analysis.run import study
     p = load_params(args)
-    where = study.run_study(p, os.path.abspath(args.results_dir), jobs=args.jobs, force=args.force,
-                            runner_mode=args.runner, stream=sys.stderr, out=out, scheduler=args.scheduler,
-                            new_parameter_set=args.force_new_parameter_set)
-    return EXIT_FAILED_RUNS if where["failed_runs"] else 0
+    results_dir = os.path.abspath(args.results_dir)
+    status = {}
+    where = study.paths(results_dir)
+    with _interruptible([where["runs"], where["calibration_runs"]], status):
+        where = study.run_study(p, results_dir, jobs=args.jobs, force=args.force,
+                                runner_mode=args.runner, stream=sys.stderr, out=out, scheduler=args.scheduler,
+                                new_parameter_set=args.force_new_parameter_set)
+        status["code"] = EXIT_FAILED_RUNS if where["failed_runs"] else 0
+    return status["code"]
 
 
 def add_run_options(p, runs_default):

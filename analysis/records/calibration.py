@@ -1,7 +1,10 @@
-"""Reading the calibration record: the JSON the calibrate step writes (analysis.run.calibrate),
-checked for the keys its readers (the calibration figure, the report) use."""
+"""The calibration record: the JSON the calibrate step (analysis.run.calibrate) writes through
+:func:`write_calibration`, read through :func:`load_calibration`, which checks the keys its
+readers (the calibration figure, the report, export) use."""
 import json
 import os
+
+from analysis.records.io import atomic_write_json
 
 #: Keys every entry of the calibration's ``results`` list carries.
 CALIBRATION_RESULT_KEYS = ("law", "target", "target_force_N", "parameter_name", "analytic_parameter",
@@ -30,3 +33,8 @@ def load_calibration(calibration):
         if missing:
             raise ValueError("calibration result %d lacks %s" % (i, ", ".join(missing)))
     return calibration
+
+
+def write_calibration(data, path):
+    """Write the calibration dict ``data`` as JSON (indent 2) atomically; returns ``path``."""
+    return atomic_write_json(path, data, indent=2)

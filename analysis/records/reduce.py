@@ -26,6 +26,7 @@ import os
 import pandas as pd
 
 from analysis.config import params as params_mod
+from analysis.records import summaries
 from analysis.records.io import atomic_write_text
 from analysis.records.schema import (COHESIVE_LAWS, COMPLETED_OUTCOMES, LAW_PARAMETER_NAME, LAWS, NOT_RUN_OUTCOMES,
                                      OUTCOMES, PROTOCOLS, PULLOFF_OUTCOMES, UNSTABLE)
@@ -122,15 +123,12 @@ def find_summaries(runs_dir):
                 continue
             path = os.path.join(folder, name)
             try:
-                with open(path, encoding="utf-8") as fh:
-                    data = json.load(fh)
-            except (ValueError, UnicodeDecodeError) as exc:
-                found.append((path, None, "not valid JSON: %s" % str(exc).splitlines()[0]))
+                data = summaries.read_summary(path)
+            except summaries.SummaryUnreadable as exc:
+                if exc.reason != summaries.NOT_AN_OBJECT:   # valid JSON but no object: not a summary
+                    found.append((path, None, exc.reason))
                 continue
-            except OSError as exc:
-                found.append((path, None, "cannot read: %s" % exc))
-                continue
-            if isinstance(data, dict) and "law" in data and "outcome" in data:
+            if summaries.is_summary(data):
                 found.append((path, data, None))
     return found
 

@@ -22,13 +22,12 @@ quantified: a relative change dx/x changes the force by (d ln F / d ln x) dx/x.
 All simulations of one round (every law and target) go to the runner together, so YADE's
 start-up is paid once per core per round.
 """
-import json
 import math
 import sys
 
 from analysis.config.sweep import RunSpec, run_id_for
 from analysis.physics import inverse, references
-from analysis.records.io import atomic_write_json
+from analysis.records import summaries
 from analysis.records.schema import COHESIVE_LAWS, LAW_PARAMETER_KEY, PULLED_OFF
 from analysis.run import runner as runner_mod
 
@@ -164,8 +163,7 @@ def calibrate(p, runs_dir, laws=LAWS, targets=None, tolerance=DEFAULT_TOLERANCE,
         if made is not None:
             made.extend(results)
         for c, xr, spec in specs:
-            with open(runner_mod.summary_path(runs_dir, spec.run_id)) as fh:
-                summary = json.load(fh)
+            summary = summaries.read_run(runs_dir, spec.run_id)
             summary.setdefault("run_id", spec.run_id)
             c.evals[xr] = summary
         pending = {id(c): c.next_points() for c in cases if c.result is None and c.failure is None}
@@ -178,11 +176,6 @@ def calibrate(p, runs_dir, laws=LAWS, targets=None, tolerance=DEFAULT_TOLERANCE,
             out["failures"].append({"law": c.law, "target": c.target, "target_force_N": c.force_N,
                                     "reason": c.failure or "not finished in %d rounds" % max_rounds})
     return out
-
-
-def write_calibration(data, path):
-    """Write the calibration JSON atomically; returns ``path``."""
-    return atomic_write_json(path, data, indent=2)
 
 
 def format_calibration(data):

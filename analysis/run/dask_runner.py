@@ -10,21 +10,24 @@ need YADE and this source tree, not a filesystem shared with the client.
 Pull-based: the runs are split into about :data:`BATCHES_PER_WORKER` batches per worker (at least
 :data:`MIN_RUNS_PER_BATCH` runs each, so YADE's ~1 s start-up is paid rarely), all submitted at
 once; the scheduler hands them to the workers as they free up, and :func:`distributed.as_completed`
-collects them.  Failures as in the in-process runner (runner._Batch): a YADE process that died
-with runs left sends them to a new task, the run it died in twice is ``crashed``; a task that
-raises or whose worker dies is retried by distributed (``retries=1``) and, failing again, its runs
-are ``crashed``.  Resumability, progress and the failure line are the runner's.
+collects them.  Failures as in the in-process runner (analysis.run.accounting.BatchAccounting):
+a YADE process that died with runs left sends them to a new task, the run it died in twice is
+``crashed``; a task that raises or whose worker dies is retried by distributed (``retries=1``)
+and, failing again, its runs are ``crashed``.  Resumability, progress and the failure line are
+the runner's (analysis/run/planning.py, progress.py, runner.py).
 """
 import math
 import os
-import subprocess
 import sys
 import tempfile
 
 from analysis.paths import ROOT
+from analysis.records import batches, failures, summaries
 from analysis.records.io import atomic_write_text
-from analysis.records.schema import RESULT_PREFIX, START_PREFIX
-from analysis.run import runner
+from analysis.run import processes
+from analysis.run.accounting import BatchAccounting
+from analysis.run.errors import RunnerError
+from analysis.run.progress import Progress
 
 #: Batches per worker: more than one, so a fast worker pulls more and none waits at the end.
 BATCHES_PER_WORKER = 4
@@ -55,26 +58,19 @@ def _params_ref(path):
 def run_batch_task(batch, yade=None):
     """On a worker: run ``batch`` (run_batch.py's JSON as a dict) in one YADE process in a
     temporary folder; returns {"lines": [(kind, payload)], "files": {name: text}, "log", "exit"}."""
-    import json
     tree_path = batch.pop("params_in_tree", None)
     if batch.get("params") and not os.path.exists(batch["params"]) and tree_path:
         batch["params"] = tree_path
     with tempfile.TemporaryDirectory(prefix="cohesive-dem-task-") as tmp:
-        path, out_dir = os.path.join(tmp, "batch.json"), os.path.join(tmp, "out")
+        path, out_dir = batches.write_batch(os.path.join(tmp, "batch.json"), batch), os.path.join(tmp, "out")
         os.makedirs(out_dir)
-        with open(path, "w") as fh:
-            json.dump(batch, fh)
-        proc = subprocess.run([yade or runner.YADE, "-n", "-x", runner.BATCH_SCRIPT, path, out_dir], cwd=ROOT,
-                              capture_output=True, text=True, env=runner.yade_env())
+        proc = processes.run([yade or processes.YADE, "-n", "-x", processes.BATCH_SCRIPT, path, out_dir], cwd=ROOT,
+                             own_group=False)
         lines, log = [], [proc.stderr]
         for line in proc.stdout.splitlines(keepends=True):
-            for kind, prefix in (("result", RESULT_PREFIX), ("start", START_PREFIX)):
-                if line.startswith(prefix):
-                    try:
-                        lines.append((kind, json.loads(line[len(prefix):])))
-                        break
-                    except ValueError:
-                        pass
+            parsed = batches.parse_line(line)
+            if parsed is not None:
+                lines.append(parsed)
             else:
                 log.append(line)
         files = {}
@@ -85,17 +81,11 @@ def run_batch_task(batch, yade=None):
     return {"lines": lines, "files": files, "log": "".join(log), "exit": proc.returncode}
 
 
-class _DaskBatch(runner._Batch):
-    """A batch whose YADE processes run as tasks on the cluster (runner._Batch's accounting)."""
+class DaskBatch(BatchAccounting):
+    """A batch whose YADE processes run as tasks on the cluster."""
 
     def start(self, client, owners):
-        name = "batch-%d" % self.index + ("-retry%d" % self.tries if self.tries else "")
-        p = self.p
-        data = {"params": p.path, "params_in_tree": _params_ref(p.path),
-                "base_overrides": [list(o) if not isinstance(o, str) else o for o in p.overrides],
-                "runs": [{"run_id": r.run_id, "overrides": r.overrides} for r, _ in self.pending]}
-        self.log_path = os.path.join(self.batch_dir, name + ".log")
-        self.tries, self.started = self.tries + 1, None
+        name, data = self.next_try(params_in_tree=_params_ref(self.p.path))
         future = client.submit(run_batch_task, data, pure=False, retries=1, key="%s-%s" % (name, os.urandom(4).hex()))
         owners[future.key] = self
         return future
@@ -104,14 +94,14 @@ class _DaskBatch(runner._Batch):
         """Write the task's records and log here; the results to ``results`` and the progress."""
         for name, text in answer["files"].items():
             atomic_write_text(os.path.join(self.runs_dir, name), text)
-        self.log = open(self.log_path, "a")
-        self.log.write(answer["log"])
+        with open(self.log_path, "a") as log:
+            log.write(answer["log"])
         for kind, payload in answer["lines"]:
-            if kind == "start":
+            if kind == batches.START:
                 self.started = payload
             else:
                 self.finished(payload.get("run_id"))
-                payload["summary_path"] = runner.summary_path(self.runs_dir, payload.get("run_id") or "?")
+                payload["summary_path"] = summaries.summary_path(self.runs_dir, payload.get("run_id") or "?")
                 results.append(payload)
                 progress.update(payload)
         for line in self.exited(answer["exit"]):
@@ -122,9 +112,9 @@ class _DaskBatch(runner._Batch):
         """The task failed on every try (it raised, or its worker died): its pending runs are crashed."""
         with open(self.log_path, "a") as fh:
             fh.write("task failed: %r\n" % (exc,))
-        reason = "the dask task of its batch failed on every try: %s" % (runner.failures.one_line(exc),)
+        reason = "the dask task of its batch failed on every try: %s" % (failures.one_line(exc),)
         for r, res in self.pending:
-            line = self._crashed(r, res, reason, [reason])
+            line = self.crashed(r, res, reason, [reason])
             results.append(line)
             progress.update(line)
         self.pending = []
@@ -136,7 +126,7 @@ def _client(scheduler, jobs):
     from distributed import Client, LocalCluster
     cluster = None
     if scheduler in (None, "local"):
-        cluster = LocalCluster(n_workers=jobs or runner.default_jobs(), threads_per_worker=1, processes=True,
+        cluster = LocalCluster(n_workers=jobs or processes.default_jobs(), threads_per_worker=1, processes=True,
                                dashboard_address=None)
         client = Client(cluster)
     else:
@@ -154,11 +144,11 @@ def batches_for(todo, workers):
 
 def run_dask(p, todo, runs_dir, scheduler="local", jobs=None, stream=sys.stderr, total=None, skipped=0):
     """Run ``todo`` (list of (RunSpec, Params)) on the cluster; returns the results (RUN-RESULT
-    lines and ``crashed`` records, one per run), as runner.run_inprocess."""
+    lines and ``crashed`` records, one per run), as analysis.run.local.run_inprocess."""
     if not todo:
         return []
     if not available():
-        raise runner.RunnerError(MISSING)
+        raise RunnerError(MISSING)
     from distributed import as_completed
     client, cluster, workers = _client(scheduler, jobs)
     try:
@@ -167,10 +157,10 @@ def run_dask(p, todo, runs_dir, scheduler="local", jobs=None, stream=sys.stderr,
         groups = batches_for(todo, workers)
         stream.write("  dask: %d batch(es) of ~%d run(s) on %d worker(s) (%s)\n" % (
             len(groups), math.ceil(len(todo) / len(groups)), workers, scheduler or "local"))
-        progress = runner.Progress(total or len(todo), skipped, stream)
+        progress = Progress(total or len(todo), skipped, stream)
         results = []
         owners = {}
-        pending = as_completed([_DaskBatch(i, g, p, runs_dir, batch_dir).start(client, owners)
+        pending = as_completed([DaskBatch(i, g, p, runs_dir, batch_dir).start(client, owners)
                                 for i, g in enumerate(groups)])
         for future in pending:
             b = owners.pop(future.key)
@@ -182,7 +172,7 @@ def run_dask(p, todo, runs_dir, scheduler="local", jobs=None, stream=sys.stderr,
             b.take(answer, progress, results)
             if b.pending:
                 stream.write("  YADE batch process %d ended (%s) with %d run(s) left: they go to a new task\n"
-                             % (b.index, runner.describe_exit(answer["exit"]), len(b.pending)))
+                             % (b.index, processes.describe_exit(answer["exit"]), len(b.pending)))
                 pending.add(b.start(client, owners))
         return results
     finally:

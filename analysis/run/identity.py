@@ -7,7 +7,7 @@ parameter set's identity; a later call with another identity is refused with one
 what to do (another ``--results-dir``, or ``--force-new-parameter-set`` to replace it).
 
 The identity is the resolved base parameters without the keys any sweep varies (they differ
-between runs of one set; each run's summary keeps its own, checked by runner.read_summary) and
+between runs of one set; each run's summary keeps its own, checked by planning.summary_of) and
 without pure bookkeeping (a wall-clock limit changes no result).  Two identities agree when
 their shared keys hold the same values: a key swept by one set and fixed in the other is not
 compared, so the quick and the default profile of one material may share a folder (the runner
@@ -17,9 +17,8 @@ import hashlib
 import json
 import os
 
-from analysis.records.io import atomic_write_json
-
-FILE_NAME = "parameter_set.json"
+from analysis.records import parameter_set
+from analysis.records.parameter_set import FILE_NAME  # noqa: F401 - the record's file name, for callers
 #: Keys that change no result (bookkeeping of the run, not physics or numerics).
 BOOKKEEPING = ("simulation.max_wall_time_s",)
 #: The command-line option that replaces a folder's parameter set.
@@ -73,14 +72,10 @@ def claim(folder, p, replace=False, write=True):
     """Tie ``folder`` to the parameter set of ``p``: write its parameter_set.json the first time
     (or when ``replace``); raise ParameterSetClash when it holds another set.  Returns the record.
     ``write`` False: only the check (the caller writes once its own checks passed)."""
-    path = os.path.join(folder, FILE_NAME)
     new = _record(p)
     try:
-        with open(path) as fh:
-            old = json.load(fh)
-    except FileNotFoundError:
-        old = None
-    except (OSError, ValueError):
+        old = parameter_set.read_parameter_set(folder)
+    except parameter_set.ParameterSetUnreadable:
         old = {}   # unreadable: refused below unless replaced (it may hide another set)
     if old is not None and not replace:
         changed = differences(old.get("identity") or {}, new["identity"]) if old else ["(unreadable file)"]
@@ -94,5 +89,5 @@ def claim(folder, p, replace=False, write=True):
                _shown(new["params_file"]), ", ".join(changed[:3]) + (" ..." if len(changed) > 3 else ""),
                REPLACE_OPTION))
     if write:
-        atomic_write_json(path, new)
+        parameter_set.write_parameter_set(folder, new)
     return new

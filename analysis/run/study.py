@@ -8,7 +8,7 @@ Everything lands under one results root (default ``results/``).  Raw run output
 (``runs/``, ``calibration_runs/``) is never rewritten by the later steps; reduced tables,
 figures and the report are derived and rebuilt every time.  A killed study resumes: runs whose
 summary exists (from the same parameters) are skipped, failed runs are made again.  The study
-holds the lock of its results root (runner.folder_lock): a second study on the same folder stops
+holds the lock of its results root (analysis.run.lock.folder_lock): a second study on the same folder stops
 at once, writing nothing.  A failed run (error, crashed, wall-time) does not stop the study: it
 is counted in the last line, and ``where["failed_runs"]`` tells the caller (the CLI exits 1).
 """
@@ -21,8 +21,11 @@ from analysis.run import calibrate
 from analysis.findings import convergence
 from analysis import figures
 from analysis.records import reduce
+from analysis.records.calibration import write_calibration
 from analysis.report import build as report
-from analysis.run import identity, runner
+from analysis.run import identity, local, runner
+from analysis.run.lock import folder_lock
+from analysis.run.progress import failure_counts
 from analysis.config import sweep
 
 
@@ -51,7 +54,7 @@ def stability_map(results_dir, params_path=None, quick=False, force=False, strea
     if os.path.isfile(md) and os.path.isfile(os.path.join(results_dir, "stability_map.csv")) and not force:
         stream.write("  %s exists: kept (--force redoes it)\n" % md)
         return md
-    md = runner.run_stability_map(results_dir, params_path, quick=quick, stream=stream)
+    md = local.run_stability_map(results_dir, params_path, quick=quick, stream=stream)
     if md:
         stream.write("  %s\n" % md)
     return md
@@ -65,7 +68,7 @@ def run_study(p, results_dir, jobs=None, force=False, runner_mode="inprocess", s
     ``scheduler``: the dask runner's scheduler address or ``local`` (the sweeps' runs only).
     ``results_dir`` belongs to one parameter set (analysis/run/identity.py): another set is refused
     before anything is written, unless ``new_parameter_set`` (--force-new-parameter-set)."""
-    with runner.folder_lock(results_dir, "study", "--results-dir"):
+    with folder_lock(results_dir, "study", "--results-dir"):
         identity.claim(results_dir, p, replace=new_parameter_set)
         return _run_study(p, results_dir, jobs, (force, new_parameter_set), (runner_mode, scheduler), stream, out,
                           tolerance, calibration_tolerance)
@@ -109,7 +112,7 @@ def _run_study(p, results_dir, jobs, force, runner_mode, stream, out, tolerance,
     cal = calibrate.calibrate(p, where["calibration_runs"], tolerance=calibration_tolerance, jobs=jobs,
                               force=force, stream=stream, made=calibration_results,
                               new_parameter_set=new_set)
-    calibrate.write_calibration(cal, where["calibration"])
+    write_calibration(cal, where["calibration"])
     stream.write(calibrate.format_calibration(cal) + "\n")
 
     step("figures")
@@ -133,7 +136,7 @@ def _run_study(p, results_dir, jobs, force, runner_mode, stream, out, tolerance,
     total = time.monotonic() - t0
     if cal["failures"]:
         out.write("Warning: %d calibration(s) failed; see %s\n" % (len(cal["failures"]), where["calibration"]))
-    failed = runner.failure_counts(results + calibration_results)
+    failed = failure_counts(results + calibration_results)
     out.write("Study done in %.1f s: %d runs (%d made, %d skipped), %s, report %s\n"
               % (total, len(runs), len(results), skipped, _failed_words(failed, calibration_results),
                  written["markdown"]))

@@ -1,0 +1,62 @@
+"""What a running sweep prints: one line per finished run (:class:`Progress`: done/total, run id,
+outcome, force, error, failed so far, ETA) and the sweep's last line (:func:`failure_line`).
+
+Hand-written rather than tqdm (python3-tqdm): the per-run line is a log line, kept in files and
+pipes (run_all.sh, CI); tqdm's bar redraws with carriage returns there, and each run's line
+would still be formatted by hand (tqdm.write)."""
+import math
+import time
+
+from analysis.records.schema import FAILURE_OUTCOMES, UNSTABLE
+
+
+class Progress:
+    """done/total, failed runs (FAILURE_OUTCOMES: error, crashed, wall-time) and ETA, one line per
+    finished run."""
+
+    def __init__(self, total, skipped, stream):
+        self.total, self.skipped, self.stream = total, skipped, stream
+        self.done = 0
+        self.failures = 0
+        self.start = time.monotonic()
+
+    def update(self, result):
+        self.done += 1
+        if result.get("outcome") in FAILURE_OUTCOMES:
+            self.failures += 1
+        elapsed = time.monotonic() - self.start
+        rate = elapsed / self.done
+        eta = rate * (self.total - self.done)
+        force = result.get("peak_tensile_force_N")
+        err = result.get("relative_error")
+        self.stream.write("[%*d/%d] %-60s %-18s F=%-11s err=%-9s | failed: %d | ETA %s\n" % (
+            len(str(self.total)), self.done, self.total, (result.get("run_id") or "?")[:60],
+            result.get("outcome", "?"), "%.4g" % force if force is not None else "-",
+            "%.2g" % err if err is not None else "-", self.failures, fmt_time(eta)))
+        self.stream.flush()
+
+
+def failure_counts(results):
+    """{outcome: runs} of the failed runs (FAILURE_OUTCOMES) among ``results``, in that order."""
+    outcomes = [r.get("outcome") for r in results]
+    return {o: outcomes.count(o) for o in FAILURE_OUTCOMES if o in outcomes}
+
+
+def failure_line(results, skipped):
+    """The sweep's last line: runs made and skipped, how many failed and why, and the unstable
+    ones apart (a result: the time step is too large for the law, no force)."""
+    counts = failure_counts(results)
+    failed = ("%d failed (%s)" % (sum(counts.values()), ", ".join("%s %d" % kv for kv in counts.items()))
+              if counts else "none failed")
+    unstable = sum(1 for r in results if r.get("outcome") == UNSTABLE)
+    return "%d run(s) made, %d skipped: %s; %d unstable (a result, no force)" % (
+        len(results), skipped, failed, unstable)
+
+
+def fmt_time(seconds):
+    """A duration for the ETA: '42 s', '3m07s', '?' when not finite."""
+    if not math.isfinite(seconds):
+        return "?"
+    if seconds < 60:
+        return "%.0f s" % seconds
+    return "%dm%02ds" % (seconds // 60, seconds % 60)
