@@ -2,8 +2,8 @@
 
 - ``python -m analysis run --profile quick --runner dask --scheduler local`` gives the reduced
   table of the default runner, column for column (timings, paths and the YADE version apart);
-- a worker process of a LocalCluster killed (SIGKILL) mid-sweep loses no result once the sweep
-  is resumed: every run present and equal to the in-process runner's.
+- a worker process of a LocalCluster killed (SIGKILL) while it executes a batch loses no result
+  once the sweep is resumed: every run present and equal to the in-process runner's.
 """
 import os
 import shutil
@@ -60,6 +60,21 @@ def test_dask_local_gives_the_inprocess_reduced_table(tmp_path, inprocess_table)
     pd.testing.assert_frame_equal(got, inprocess_table, check_like=True)
 
 
+def _busy_worker(cluster, timeout_s=60):
+    """The nanny of a worker that is executing a batch task now (asked of the workers
+    themselves, Worker.executing_count), so that the kill hits a batch, not an idle worker."""
+    deadline = time.monotonic() + timeout_s
+    with distributed.Client(cluster.scheduler_address) as client:
+        while time.monotonic() < deadline:
+            executing = client.run(lambda dask_worker: dask_worker.executing_count)
+            busy = [addr for addr, n in executing.items() if n > 0]
+            for nanny in cluster.workers.values():
+                if nanny.worker_address in busy:
+                    return nanny
+            time.sleep(0.1)
+    raise AssertionError("expected a worker executing a batch within %d s, got %r" % (timeout_s, executing))
+
+
 def test_killed_worker_loses_no_result_once_resumed(tmp_path, inprocess_table):
     cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
     try:
@@ -70,8 +85,8 @@ def test_killed_worker_loses_no_result_once_resumed(tmp_path, inprocess_table):
             assert time.monotonic() < deadline and proc.poll() is None, "expected the sweep to start writing runs"
             time.sleep(0.2)
         assert proc.poll() is None, "expected the sweep still running when its worker is killed"
-        nanny = next(iter(cluster.workers.values()))
-        os.kill(nanny.process.process.pid, signal.SIGKILL)   # the worker process, mid-sweep
+        nanny = _busy_worker(cluster)
+        os.kill(nanny.process.process.pid, signal.SIGKILL)   # the worker process, mid-batch
         proc.communicate(timeout=300)
         _run("--runner", "dask", "--scheduler", cluster.scheduler_address, "--runs-dir", str(runs))   # resumed
     finally:

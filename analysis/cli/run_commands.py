@@ -23,8 +23,8 @@ def interrupted_line(folders):
     to resume."""
     from analysis.records.summaries import run_ids
     kept = ", ".join("%d in %s" % (len(run_ids(f)), f) for f in folders)
-    return ("Interrupted: its YADE processes are ended; the run records kept (%s) are reused: "
-            "the same command resumes, skipping the finished runs" % kept)
+    return ("Interrupted: YADE processes ended; run records kept: %s; run the same command again to resume "
+            "(finished runs are skipped)" % kept)
 
 
 @contextlib.contextmanager
