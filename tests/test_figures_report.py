@@ -7,7 +7,6 @@ the study differs from the paper.
 import argparse
 import base64
 import io
-import json
 import math
 import os
 import re
@@ -100,8 +99,7 @@ def study(tmp_path_factory):
     df = reduce.reduce_runs(runs)
     cal = make_calibration(run_params("jkr"))
     cal_path = str(base / "calibration.json")
-    with open(cal_path, "w") as fh:
-        json.dump(cal, fh)
+    calibration_record.write_calibration(cal, cal_path)
     fig_dir = str(base / "figures")
     with warnings.catch_warnings():
         warnings.simplefilter("error", figures.FigureSkipped)      # nothing may be skipped here

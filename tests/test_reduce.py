@@ -18,6 +18,7 @@ from analysis.physics import dmt
 from analysis.config import params
 from analysis.records import reduce
 from analysis.records import schema
+from analysis.records import summaries
 from analysis.physics import references
 from analysis.physics import targets
 from analysis.cli import results_commands  # noqa: E402
@@ -154,8 +155,7 @@ def write_run(folder, run_id, law="jkr", protocol="pulloff", parameter=None, dt_
     if name:
         summary[name] = p["%s.%s" % (law, name)]
     summary.update(summary_changes or {})
-    with open(os.path.join(folder, run_id + ".json"), "w") as fh:
-        json.dump(summary, fh, indent=1)
+    summaries.write_summary(folder, run_id, summary)   # the writer every run uses
     return summary
 
 

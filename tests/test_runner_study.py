@@ -18,7 +18,7 @@ import pytest
 
 from analysis.run import calibrate
 from analysis.config import params
-from analysis.records import reduce
+from analysis.records import reduce, summaries
 from analysis.run import runner
 from analysis.run import study
 from analysis.config import sweep
@@ -88,11 +88,9 @@ def test_resume_skips_finished_runs_and_force_reruns(small_params, tmp_path):
     # a summary made from other parameters is not taken as done, and not overwritten (refused)
     # unless the caller replaces the parameter set (--force-new-parameter-set)
     path = runner.summary_path(d, runs[0].run_id)
-    with open(path) as fh:
-        s = json.load(fh)
+    s = summaries.read_summary(path)
     s["params"]["particle.radius_m"] = 1.0
-    with open(path, "w") as fh:
-        json.dump(s, fh)
+    summaries.write_summary(d, runs[0].run_id, s)
     assert not runner.is_done(d, runs[0].run_id, small_params.with_overrides(list(runs[0].overrides.items())))
     before = open(path, "rb").read()
     with pytest.raises(runner.RunnerError, match="made from other parameters"):

@@ -92,6 +92,7 @@ LOG_COLUMN_DOC = {
     "bottom_contact": "-; 1 bottom plate contact on (or held), 0 off",
 }
 LOG_COLUMNS = tuple(LOG_COLUMN_DOC)
+#: The summary's fields, in the same form: analysis.records.summary_fields.SUMMARY_FIELD_DOC.
 #: Position of each column in a log row (the driver builds rows as tuples in this order).
 LOG_INDEX = {name: i for i, name in enumerate(LOG_COLUMNS)}
 
