@@ -11,7 +11,7 @@ import time
 from analysis.report.format import markdown_table, number
 from yade_scripts.bootstrap import ROOT
 from yade_scripts.stability_map import write_rows_csv
-from yade_scripts.summary import error_of  # noqa: F401  (used by the bench scripts)
+from analysis.simulation.summary import error_of  # noqa: F401  (used by the bench scripts)
 
 RESULTS = os.path.join(ROOT, "bench", "results")
 
@@ -71,3 +71,13 @@ def fixed(x, f):
 def table(headers, rows):
     """A plain-text table, columns padded (also valid Markdown)."""
     return markdown_table(headers, rows, align=True)
+
+
+def limits_table(limits):
+    """The stability map's measured limits (analysis.findings.stability.measured_limits) as a
+    plain-text (Markdown) table."""
+    header = ["map", "value", "stable up to", "unstable from", "measured", "lin. preload", "lin. pull-off", "status"]
+    rows = [[m["map"], fmt(m["axis_value"]), fmt(m["stable_max_dtf"]), fmt(m["unstable_min_dtf"]),
+             fmt(m["measured_dtf"]), fmt(m["lin_dtf_preload"]), fmt(m["lin_dtf_peak"]),
+             m["status"] + (", outside theory" if m["outside_theory"] else "")] for m in limits]
+    return table(header, rows)

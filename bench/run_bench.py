@@ -236,7 +236,7 @@ def _timing_hook(sc):
 
 def section_step(runner, setting, out, steps_bare=20000):
     from yade import O
-    from yade_scripts import context
+    from analysis.simulation import context
     import numpy as np
     base = dict(setting, **{"simulation.log_stride": 10 ** 9})
     s = runner.run(base, repeats=5)
@@ -314,7 +314,8 @@ def section_step(runner, setting, out, steps_bare=20000):
 # ---------------------------------------------------------------- 4. cost per run -------------
 def section_run(runner, setting, out, mode):
     from analysis.config import params
-    from yade_scripts import context, driver, scene
+    from analysis.simulation import context
+    from yade_scripts import driver, scene
     base = dict(setting, **{"simulation.log_stride": 10 ** 9})
     n = 30 if mode != "smoke" else 5
     s = runner.run(base, repeats=n, write=False)
@@ -649,11 +650,14 @@ def main(argv):
         _say("\n== 6. the default study")
         study = section_study(out)
     _say("\n== 7. stability map")
+    from analysis.report.stability_section import write_fragment
     from yade_scripts import stability_map
     maps = ["surface energy"] if mode == "smoke" else None
-    map_rows, limits, frag = stability_map.run_map(out, quick=mode != "full", maps=maps,
-                                                   bisections=0 if mode == "smoke" else None)
-    _say(stability_map.limits_table(limits))
+    map_rows, map_csv = stability_map.run_map(out, quick=mode != "full", maps=maps,
+                                              bisections=0 if mode == "smoke" else None)
+    frag = write_fragment(map_csv, out)
+    limits = frag["limits"]
+    _say(common.limits_table(limits))
     _say("stability findings: %s, figure %s" % (frag["markdown"], frag["figure"]))
     _say("\n== 8. the paper's conditions")
     paper = section_paper(runner, out, mode)

@@ -54,15 +54,17 @@ Exit status
     reached (no force reported); 8 outside-validity: refused before the run, the summary's
     outcome_reason names the criterion crossed (docs/physics.md#validity), no force reported.
 
-The code: options.py (arguments), context.py (the run's resolved set-up), scene.py (MATERIAL,
-GEOMETRY, ENGINES), laws.py (user laws), steppers.py (one step), driver.py (RUN), summary.py
-(OUTPUT); bootstrap.py (the start-up below).
+The code: options.py (arguments), scene.py (MATERIAL, GEOMETRY, ENGINES), steppers.py (one step),
+driver.py (RUN); bootstrap.py (the start-up below); YADE-free in analysis/simulation/:
+context.py (the run's resolved set-up), laws.py (user laws), loop.py (the loop), summary.py
+(OUTPUT).
 """
 import os
 import sys
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(sys.argv[0]))))
-from yade_scripts import bootstrap, driver, options, summary  # noqa: E402
-from yade_scripts.runid import default_run_id  # noqa: E402
+from yade_scripts import bootstrap, driver, options  # noqa: E402
+from analysis.simulation import summary  # noqa: E402
+from analysis.simulation.runid import default_run_id  # noqa: E402
 from analysis.records import failures  # noqa: E402
 from analysis.records.schema import ERROR, EXIT_STATUS, EXIT_USAGE  # noqa: E402
 

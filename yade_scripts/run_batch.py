@@ -26,7 +26,7 @@ import os
 import sys
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(sys.argv[0]))))
 from yade_scripts import bootstrap, driver  # noqa: E402
-from yade_scripts.runid import default_run_id  # noqa: E402
+from analysis.simulation.runid import default_run_id  # noqa: E402
 from analysis.config import params as params_mod  # noqa: E402
 from analysis.records import failures  # noqa: E402
 from analysis.records.schema import ERROR, EXIT_USAGE, HEADLINE, RESULT_PREFIX, START_PREFIX  # noqa: E402

@@ -14,9 +14,10 @@ bisection).  The runs are made with ``simulation.linear_stability_guard: off``, 
 measured is the run-time guard (the default guard rejects a run above the linearised limit before
 it starts).  Beside each point: the linearised limits of analysis.numerics.stability (at the
 preload and at the pull-off) and the Rayleigh step (1).  Writes DIR/stability_map.csv (columns
-analysis.findings.stability.MAP_COLUMNS), then DIR/stability.md and DIR/stability_map.png
-(analysis.report.stability_section.write_fragment).  Nothing else is written (the runs write no
-files).  SI units.  Exit status 0, 2 for bad arguments.
+analysis.findings.stability.MAP_COLUMNS, then peak_tensile_force_N) and nothing else (the runs
+write no files): the findings and the figure are the report's (DIR/stability.md and
+DIR/stability_map.png by analysis.report.stability_section.write_fragment, which the study and
+bench/stability_map.py call on this CSV).  SI units.  Exit status 0, 2 for bad arguments.
 """
 import csv
 import math
@@ -67,8 +68,9 @@ def map_point(name, value, dtf, params_path=None):
     """One run of map ``name`` at axis ``value`` and time-step fraction ``dtf``: its map row."""
     from analysis.config import params
     from analysis.findings import stability
-    from yade_scripts import context, driver
-    from yade_scripts.summary import error_of
+    from analysis.simulation import context
+    from analysis.simulation.summary import error_of
+    from yade_scripts import driver
     law, protocol, axis, keys, _, _ = MAPS[name]
     o = {"simulation.law": law, "simulation.protocol": protocol, "simulation.dt_fraction": dtf,
          "simulation.log_stride": 10 ** 9, "simulation.linear_stability_guard": "off"}
@@ -124,11 +126,9 @@ def map_line(name, value, dtfs, bisections, params_path=None):
 
 
 def run_map(out_dir, quick=False, params_path=None, bisections=None, maps=None, stream=sys.stdout):
-    """Run the maps (all, or those named in ``maps``), write ``out_dir``/stability_map.csv and the
-    findings; returns (rows, limits, fragment) with fragment = write_fragment's
-    {"markdown", "figure", "limits"}."""
+    """Run the maps (all, or those named in ``maps``) and write ``out_dir``/stability_map.csv;
+    returns (rows, the CSV's path)."""
     from analysis.findings import stability
-    from analysis.report.stability_section import write_fragment
     os.makedirs(out_dir, exist_ok=True)
     dtfs = DTF_QUICK if quick else DTF_FULL
     bisections = (0 if quick else BISECTIONS) if bisections is None else bisections
@@ -142,37 +142,26 @@ def run_map(out_dir, quick=False, params_path=None, bisections=None, maps=None, 
         stream.write("  map %-26s %4d runs so far (%.0f s)\n" % (name, len(rows), time.monotonic() - t0))
         stream.flush()
     path = write_rows_csv(os.path.join(out_dir, MAP_CSV), rows, list(stability.MAP_COLUMNS) + ["peak_tensile_force_N"])
-    frag = write_fragment(path, out_dir)
-    return rows, frag["limits"], frag
+    return rows, path
 
 
-def limits_table(limits):
-    """The measured limits as a plain-text (Markdown) table."""
-    from analysis.report.format import markdown_table, number
-
-    def num(x):
-        return number(x, 3, missing="-")
-    header = ["map", "value", "stable up to", "unstable from", "measured", "lin. preload", "lin. pull-off", "status"]
-    rows = [[m["map"], num(m["axis_value"]), num(m["stable_max_dtf"]), num(m["unstable_min_dtf"]),
-             num(m["measured_dtf"]), num(m["lin_dtf_preload"]), num(m["lin_dtf_peak"]),
-             m["status"] + (", outside theory" if m["outside_theory"] else "")] for m in limits]
-    return markdown_table(header, rows, align=True)
-
-
-def main(argv):
+def build_parser(prog="yade -n -x yade_scripts/stability_map.py"):
     import argparse
-    ap = argparse.ArgumentParser(prog="yade -n -x yade_scripts/stability_map.py", description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n")[0])
     ap.add_argument("--quick", action="store_true", help="coarse map, no bisection (< 30 s)")
     ap.add_argument("--out", default=os.path.join(bootstrap.ROOT, "bench", "results"),
                     help="output directory (default bench/results)")
     ap.add_argument("--params", default=None, metavar="FILE", help="parameter YAML (default params/default.yaml)")
-    args = ap.parse_args(argv)
+    return ap
+
+
+def main(argv):
+    args = build_parser().parse_args(argv)
     if args.params is not None and not os.path.isfile(args.params):
         sys.stderr.write("Error: --params %r: no such file\n" % args.params)
         return 2
-    rows, limits, frag = run_map(os.path.abspath(args.out), args.quick, args.params)
-    sys.stdout.write(limits_table(limits) + "\n")
-    sys.stdout.write("stability map: %d runs; %s, %s\n" % (len(rows), frag["markdown"], frag["figure"]))
+    rows, path = run_map(os.path.abspath(args.out), args.quick, args.params)
+    sys.stdout.write("stability map: %d runs; %s\n" % (len(rows), path))
     return 0
 
 

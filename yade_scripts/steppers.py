@@ -2,7 +2,7 @@
 
 SI units; forces positive when repulsive.  ``make_stepper(ctx, scene)`` picks the class:
 
-- user laws (jkr, linear, hertz; laws.py): the stepper computes the overlaps from the positions
+- user laws (jkr, linear, hertz; analysis/simulation/laws.py): the stepper computes the overlaps from the positions
   (flat plate: R - |z_sphere - z_plate|; socket face: R - b - n_z (z_sphere - z_plate), see
   scene.py), calls the contact objects and applies the forces as permanent forces
   (``O.forces.setPermF``: ForceResetter clears the others at the start of a step); one class

@@ -482,8 +482,8 @@ def _busy_message(folder, path, option):
 
 def run_stability_map(results_dir, params_path=None, quick=False, stream=sys.stderr):
     """Run the stability map (``yade_scripts/stability_map.py``, one YADE process) into
-    ``results_dir``; returns the path of its Markdown findings, or None (the reason written to
-    ``stream``) when YADE is missing or the map failed."""
+    ``results_dir``; returns the path of its CSV (stability_map.csv), or None (the reason written
+    to ``stream``) when YADE is missing or the map failed."""
     if not yade_available():
         stream.write("  stability map skipped: '%s' not found\n" % YADE)
         return None
@@ -491,8 +491,8 @@ def run_stability_map(results_dir, params_path=None, quick=False, stream=sys.std
     if params_path:
         cmd += ["--params", params_path]
     proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, env=yade_env())
-    md = os.path.join(results_dir, "stability.md")
-    if proc.returncode != 0 or not os.path.isfile(md):
+    csv_path = os.path.join(results_dir, "stability_map.csv")
+    if proc.returncode != 0 or not os.path.isfile(csv_path):
         stream.write("  stability map failed (exit %d): %s\n" % (proc.returncode, proc.stderr.strip()[-500:]))
         return None
-    return md
+    return csv_path

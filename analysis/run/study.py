@@ -22,6 +22,7 @@ from analysis.findings import convergence
 from analysis import figures
 from analysis.records import reduce
 from analysis.report import build as report
+from analysis.report import stability_section
 from analysis.run import identity, runner
 from analysis.config import sweep
 
@@ -45,13 +46,15 @@ def _shown(path):
 
 
 def stability_map(results_dir, params_path=None, quick=False, force=False, stream=sys.stderr):
-    """The stability map's findings in ``results_dir``, made (yade_scripts/stability_map.py)
-    unless they are there already; returns the path of its Markdown fragment (None on failure)."""
+    """The stability map's findings in ``results_dir``, made (yade_scripts/stability_map.py writes
+    the map CSV, analysis.report.stability_section its findings) unless they are there already;
+    returns the path of its Markdown fragment (None on failure)."""
     md = os.path.join(results_dir, "stability.md")
     if os.path.isfile(md) and os.path.isfile(os.path.join(results_dir, "stability_map.csv")) and not force:
         stream.write("  %s exists: kept (--force redoes it)\n" % md)
         return md
-    md = runner.run_stability_map(results_dir, params_path, quick=quick, stream=stream)
+    map_csv = runner.run_stability_map(results_dir, params_path, quick=quick, stream=stream)
+    md = stability_section.write_fragment(map_csv, results_dir)["markdown"] if map_csv else None
     if md:
         stream.write("  %s\n" % md)
     return md

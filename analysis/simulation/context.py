@@ -10,11 +10,12 @@ name or its comment.  The context is grouped by what it describes:
 - ``contacts``  the contact objects (user laws, or the analytic DMT curves of YADE's law), the
                 curves the schedule and the checks use, the plate dashpot, EDEM's normal damping
                 (simulation.restitution) and the JKR variant;
-- ``schedule``  the plate speed schedule (analysis.numerics.schedule.Schedule, built from this
+- ``schedule``  the plate speed schedule (analysis.simulation.schedule.Schedule, built from this
                 context);
 - ``guard``     the limits of the stability guard.
 
-What the context decides and why (the physics is documented in yade_scripts/driver.py):
+What the context decides and why (the loop: analysis/simulation/loop.py; the dynamics:
+yade_scripts/driver.py):
 a law without cohesion (hertz, gamma = 0, k = 0) borrows the JKR characteristic overlap of the
 same parameters so that speeds and gaps stay finite; a free sphere is seated on its plate at the
 overlap where the plate contact carries its weight; the plate dashpot is c = 2 zeta sqrt(m k)
@@ -30,16 +31,16 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Callable, List, Optional
 
-from analysis.numerics import schedule as schedule_mod
 from analysis.numerics import stability
 from analysis.numerics import validity
-from analysis.numerics.schedule import Schedule
 from analysis.physics import contact
 from analysis.physics import damping
 from analysis.physics import dmt
 from analysis.physics import references
 
 from . import laws
+from . import schedule as schedule_mod
+from .schedule import Schedule
 
 #: dmt, a free sphere its plate cannot carry: the overlap it starts at, in radii (YADE's facet
 #: functor creates no interaction at overlap 0; far above rounding, far below any overlap of the run)
@@ -117,7 +118,7 @@ class Contacts:
 
 @dataclass
 class Guard:
-    """Limits of the stability guard (see driver.py)."""
+    """Limits of the stability guard (see analysis/simulation/loop.py)."""
     energy_scale_J: float
     kinetic_energy_limit_J: float
     overlap_limit_m: float
@@ -139,7 +140,7 @@ class RunContext:
     bodies: Bodies
     motion: Motion
     contacts: Contacts
-    schedule: Any = None               # analysis.numerics.schedule.Schedule
+    schedule: Any = None               # analysis.simulation.schedule.Schedule
     guard: Optional[Guard] = None
     # the validity limits the run crosses (analysis.numerics.validity.Violation; empty: none):
     # a run with any is not made (outcome outside-validity, docs/physics.md#validity)

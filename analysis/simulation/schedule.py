@@ -1,8 +1,8 @@
 """Plate motion of the pull-off run: the speed schedule (SI units; plate velocity up > 0).
 
-Used by the YADE driver (yade_scripts/driver.py) through the run context of
-yade_scripts/context.py (``Schedule(ctx)``, built by ``context.resolve``); this module imports
-nothing from yade_scripts and needs no YADE.  The context fields it reads (and nothing else):
+Built by the run context (analysis.simulation.context.resolve: ``Schedule(ctx)``) and used by
+the run loop (analysis.simulation.loop); it belongs to the run's layer because it reads the
+shape of the run context.  No YADE.  The context fields it reads (and nothing else):
 
 - ``ctx.params``: ``simulation.tolerance``, ``speed_schedule``, ``ramp_natural_times``,
   ``fast_speed_ratio``, ``speed_ratio``, ``ramp_time_ratio``; ``plate_speed_m_s``,
@@ -48,7 +48,7 @@ where the peak is sampled:
   the run measures (the lower sphere is thrown off its socket), so the approach slows the same
   way near overlap 0 (increment for a relative error <= tolerance: |F(0)| / F'(0) x tolerance for
   JKR, the end-point form for DMT);
-- stop: ``simulation.stop`` (yade_scripts/driver.py).
+- stop: ``simulation.stop`` (analysis/simulation/loop.py).
 
 ``fixed`` (``simulation.speed_schedule: fixed``) -- the former schedule: one speed, speed_ratio
 characteristic overlaps per Rayleigh step, smoothstep ramps of ``ramp_time_ratio`` Rayleigh
