@@ -67,11 +67,17 @@ def run_loop(ctx, st):
 
 
 class LoopState:
-    """The loop's state between steps: the outcome once known (None: not yet), the phase, the time
-    in it [s], its velocity function and end time [s], the steps made, the plate travel [m], the
-    approach's previous overlap and overlap rate (its preload prediction), the last overlap and
-    force, the guard's verdict, the log rows, the notes, the phase start steps, the step of the
-    next log row; the constant schedule's steps left in its phase and touching (step, plate z)."""
+    """The loop's state: the outcome once known (None: not yet), the phase, the time in it [s], its
+    velocity function and end time [s], the steps made, the plate travel [m], the approach's
+    previous overlap and overlap rate (its preload prediction), the last overlap and force, the
+    guard's verdict, the log rows, the notes, the phase start steps, the step of the next log
+    row; the constant schedule's steps left in its phase and touching (step, plate z).
+
+    The loop body keeps the fields it changes every step (step, phase, time in phase, velocity,
+    overlap, force, travel, next row) in local variables, for speed, and stores them here when a
+    phase starts (:meth:`enter`) and when the loop ends (:meth:`end`): with every field read and
+    written here each step the loop cost ~1 us more per step than the former all-locals loop; so,
+    ~0.2 us more (the Tracker and Guard calls), measured with a fake stepper, min of 300 runs.)"""
 
     __slots__ = ("outcome", "phase", "t_phase", "velocity", "t_end", "step", "travel", "q_prev", "rate",
                  "d", "F", "guard_failure", "rows", "notes", "phase_steps", "next_row", "left", "touch")
@@ -84,12 +90,21 @@ class LoopState:
         self.rows, self.notes, self.phase_steps, self.next_row = [], [], {}, 0
         self.left, self.touch = 0, None
 
-    def enter(self, phase, velocities):
-        """Start ``phase`` at the current step (its time 0, its velocity function)."""
-        self.phase_steps[PHASE_NAMES[phase]] = self.step
+    def enter(self, phase, step, velocities=None):
+        """Start ``phase`` at ``step`` (its time 0; its velocity function from ``velocities``, the
+        schedule's per-phase functions, if given); returns the velocity function."""
+        self.phase_steps[PHASE_NAMES[phase]] = self.step = step
         self.phase, self.t_phase = phase, 0.0
         if velocities is not None:
             self.velocity = velocities[phase]
+        return self.velocity
+
+    def end(self, outcome, step, phase, d, F, travel, max_steps):
+        """The loop ended after ``step`` steps in ``phase`` (overlap ``d``, force ``F``, plate
+        travel ``travel``) with ``outcome``; None: no outcome, the step cap or the clock ended it."""
+        if outcome is None:
+            outcome = MAX_STEPS if step >= max_steps else WALL_TIME
+        self.outcome, self.step, self.phase, self.d, self.F, self.travel = outcome, step, phase, d, F, travel
 
 
 def _wall_clock(ctx):
@@ -124,64 +139,62 @@ def _loop_ramped(ctx, st):
     tr = Tracker(s.d, s.notes)
     observe, check, append = tr.observe, Guard(-ctx.bodies.radius_m, g.overlap_limit_m,
                                                g.kinetic_energy_limit_J).check, s.rows.append
+    outcome, phase, t_ph, velocity, t_end, step, travel, d, F, next_row = \
+        None, APPROACH, 0.0, s.velocity, 0.0, 0, 0.0, s.d, None, 0
     loop0, deadline = _wall_clock(ctx)
-    while s.step < max_steps and (s.step & 1023 or not s.step or time.monotonic() < deadline):   # clock: every 1024
-        step, phase = s.step, s.phase
-        v = s.velocity(s.t_phase, s.d)
-        want = step == s.next_row
+    while step < max_steps and (step & 1023 or not step or time.monotonic() < deadline):   # clock: every 1024
+        v = velocity(t_ph, d)
+        want = step == next_row
         d, F = advance(v, want)
-        s.d, s.F = d, F
         if want:
             append((st.row_time, step, phase) + st.row_state)
-            s.next_row = step + stride if interval is None else next_row_step(step, dt, interval)
-        s.step = step = step + 1
-        s.t_phase += dt
+            next_row = step + stride if interval is None else next_row_step(step, dt, interval)
+        step += 1
+        t_ph += dt
         failure = check(d, F, st)
         if failure:
-            s.guard_failure = failure
-            s.outcome = UNSTABLE
+            s.guard_failure, outcome = failure, UNSTABLE
             break
         ss_on = st.ss_on
         lifted = lift_possible and ss_on and not st.bot_on
         observe(d, F, step, phase, ss_on, lifted)
         if lifted and -st.d_bot > margin:
-            s.outcome = LIFTED_OFF
+            outcome = LIFTED_OFF
             break
         if phase == RETRACT:
             if ss_on:
                 if not st.plates_on and not lifted:
-                    s.outcome = PLATE_BROKE_FIRST
+                    outcome = PLATE_BROKE_FIRST
                     break
             elif -d > margin or (stop_at_break and tr.break_overlap is not None and d < tr.break_overlap):
-                s.outcome = PULLED_OFF
+                outcome = PULLED_OFF
                 break
         elif phase == APPROACH:
-            s.travel -= v * dt
+            travel -= v * dt
             if tr.ever:
                 if not use_force:
                     rate = 0.0 if s.q_prev is None else (d - s.q_prev) / dt
                     s.q_prev = d
                     s.rate = rate = 0.0 if rate < 0.0 else (-3.0 * v if rate > -3.0 * v else rate)
                 if (F if use_force else d + s.rate * half_ramp) >= q_target:   # the predicted preload
-                    s.enter(BRAKE, velocities)
-                    s.t_end = (start_brake(v) if use_force else
-                               start_brake(v, q_target - d - s.rate * dt, s.rate)) - 0.5 * dt
-            if s.phase == APPROACH and s.travel > travel_cap:
+                    phase, t_ph, velocity = BRAKE, 0.0, s.enter(BRAKE, step, velocities)
+                    t_end = (start_brake(v) if use_force else
+                             start_brake(v, q_target - d - s.rate * dt, s.rate)) - 0.5 * dt
+            if phase == APPROACH and travel > travel_cap:
                 if not tr.ever:
-                    s.outcome = NEVER_CONTACTED
+                    outcome = NEVER_CONTACTED
                     break
                 s.notes.append("preload not reached within the approach travel cap %.4g m (step %d): braked there"
                                % (travel_cap, step))
-                s.enter(BRAKE, velocities)
-                s.t_end = start_brake(v) - 0.5 * dt
-        elif s.t_phase >= s.t_end:   # the brake (t_end: its time less half a step) or the hold (t_hold) is over
-            s.enter(HOLD if phase == BRAKE else RETRACT, velocities)
-            s.t_end = t_hold
-            if s.phase == RETRACT and not tr.ever:
-                s.outcome = NEVER_CONTACTED
+                phase, t_ph, velocity = BRAKE, 0.0, s.enter(BRAKE, step, velocities)
+                t_end = start_brake(v) - 0.5 * dt
+        elif t_ph >= t_end:   # the brake (t_end: its time less half a step) or the hold (t_hold) is over
+            phase = HOLD if phase == BRAKE else RETRACT
+            t_ph, velocity, t_end = 0.0, s.enter(phase, step, velocities), t_hold
+            if phase == RETRACT and not tr.ever:
+                outcome = NEVER_CONTACTED
                 break
-    if s.outcome is None:   # no break: the step cap, or the while's clock
-        s.outcome = MAX_STEPS if s.step >= max_steps else WALL_TIME
+    s.end(outcome, step, phase, d, F, travel, max_steps)
     return RunResult(loop_time_s=time.monotonic() - loop0, outcome=s.outcome, steps=s.step,
                      reason=outcomes.reason(s, ctx, st, tr.break_overlap, loop0), phase_start_steps=s.phase_steps,
                      notes=s.notes, rows=s.rows, **tr.fields(dt), **outcomes.stepper_totals(st))
@@ -204,45 +217,45 @@ def _loop_constant(ctx, st):
     tr = Tracker(s.d, s.notes)
     # a gap up to the plate's travel plus one radius is the motion, not a sphere that left the scene
     check = Guard(-(ctx.bodies.radius_m + sched.final_travel), g.overlap_limit_m, g.kinetic_energy_limit_J).check
-    observe, append, v = tr.observe, s.rows.append, -V
+    observe, append = tr.observe, s.rows.append
+    outcome, phase, v, step, next_row, left, travel, d, F = None, APPROACH, -V, 0, 0, 0, 0.0, s.d, None
     loop0, deadline = _wall_clock(ctx)
-    while s.step < max_steps and (s.step & 1023 or not s.step or time.monotonic() < deadline):   # clock: every 1024
-        step, phase = s.step, s.phase
-        want = step == s.next_row
+    while step < max_steps and (step & 1023 or not step or time.monotonic() < deadline):   # clock: every 1024
+        want = step == next_row
         d, F = advance(v, want)
-        s.d, s.F = d, F
         if want:   # the row of the step just made
             append((st.row_time, step, phase) + st.row_state)
-            s.next_row = step + stride if interval is None else next_row_step(step, dt, interval)
-        s.step = step = step + 1
+            next_row = step + stride if interval is None else next_row_step(step, dt, interval)
+        step += 1
         failure = check(d, F, st)
         if failure:
-            s.guard_failure = failure
-            s.outcome = UNSTABLE
+            s.guard_failure, outcome = failure, UNSTABLE
             break
         observe(d, F, step, phase, st.ss_on, lift_possible and st.ss_on and not st.bot_on)
         if phase == APPROACH:
-            s.travel += V * dt
+            travel += V * dt
             if two_R - (su.pos[2] - sl.pos[2]) >= 0.0:    # touched, judged from the spheres
-                s.enter(RETRACT, None)
-                s.left, s.touch = sched.plan_retract(), (step, plate.pos[2])
+                phase = RETRACT
+                s.enter(RETRACT, step)
+                left, s.touch = sched.plan_retract(), (step, plate.pos[2])
                 v = retract(0.0, d)
-            elif s.travel > cap:
-                s.outcome = NEVER_CONTACTED
+            elif travel > cap:
+                outcome = NEVER_CONTACTED
                 break
         elif phase == RETRACT:
-            s.left -= 1
+            left -= 1
             v = retract(0.0, d)
-            if s.left <= 0:
-                s.enter(FINAL_HOLD, None)
-                s.left, v = sched.hold_steps, 0.0
+            if left <= 0:
+                phase = FINAL_HOLD
+                s.enter(FINAL_HOLD, step)
+                left, v = sched.hold_steps, 0.0
         else:
-            s.left -= 1
-        if s.phase == FINAL_HOLD and s.left <= 0:
-            s.outcome = outcomes.final_outcome(st, lift_possible)
+            left -= 1
+        if phase == FINAL_HOLD and left <= 0:
+            outcome = outcomes.final_outcome(st, lift_possible)
             break
-    if s.outcome is None:   # no break: the step cap or the clock
-        s.outcome = MAX_STEPS if s.step >= max_steps else WALL_TIME
+    s.end(outcome, step, phase, d, F, travel, max_steps)
+    s.left = left
     final = outcomes.constant_fields(ctx, s.touch, plate.pos[2], dt)
     return RunResult(loop_time_s=time.monotonic() - loop0, outcome=s.outcome, steps=s.step,
                      reason=outcomes.constant_reason(s, ctx, st, final, max_steps, loop0),
