@@ -1,6 +1,6 @@
 """The validity limits of a pull-off run: what the scene and the contact laws can represent.
 
-Pure functions of numbers (no YADE, no run context): the caller (yade_scripts/context.py)
+Pure functions of numbers (no YADE, no run context): the caller (analysis/simulation/context.py)
 lists the overlaps and contact radii the run is set to reach, each as a :class:`Quantity`, and
 :func:`violations` returns the limits they cross.  A run that crosses one is not made: its
 summary has the outcome ``outside-validity`` (analysis.records.schema), the reason of

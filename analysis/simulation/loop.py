@@ -75,9 +75,10 @@ class LoopState:
 
     The loop body keeps the fields it changes every step (step, phase, time in phase, velocity,
     overlap, force, travel, next row) in local variables, for speed, and stores them here when a
-    phase starts (:meth:`enter`) and when the loop ends (:meth:`end`): with every field read and
-    written here each step the loop cost ~1 us more per step than the former all-locals loop; so,
-    ~0.2 us more (the Tracker and Guard calls), measured with a fake stepper, min of 300 runs.)"""
+    phase starts (:meth:`enter`) and when the loop ends (:meth:`end`).  Measured with a fake
+    stepper (min of 300 interleaved runs): every field read and written here each step cost
+    ~1 us per step more than the former all-locals loop; the locals leave ~0.2 us per step, the
+    calls of the one Tracker and the one Guard."""
 
     __slots__ = ("outcome", "phase", "t_phase", "velocity", "t_end", "step", "travel", "q_prev", "rate",
                  "d", "F", "guard_failure", "rows", "notes", "phase_steps", "next_row", "left", "touch")
