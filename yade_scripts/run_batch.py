@@ -21,12 +21,11 @@ Exit status 0 once every run was attempted, 2 for a bad batch file or arguments.
 dies (signal) is the runner's business (analysis/run/runner.py: RUN-START tells it which run).
 SI units throughout (see pulloff.py).
 """
-import json
 import os
 import sys
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(sys.argv[0]))))
 from yade_scripts import bootstrap, driver  # noqa: E402
-from yade_scripts.runid import default_run_id  # noqa: E402
+from analysis.simulation.runid import default_run_id  # noqa: E402
 from analysis.config import params as params_mod  # noqa: E402
 from analysis.records import batches, failures  # noqa: E402
 from analysis.records.schema import ERROR, EXIT_USAGE, HEADLINE  # noqa: E402
@@ -45,12 +44,11 @@ def main(argv):
         return EXIT_USAGE
     path, out_dir = argv
     try:
-        with open(path) as fh:
-            batch = json.load(fh)
-        runs = batch["runs"]
-    except (OSError, ValueError, KeyError, TypeError) as exc:
-        sys.stderr.write("Error: batch file %r: %s\n" % (path, exc))
+        batch = batches.read_batch(path)
+    except batches.BatchUnreadable as exc:
+        sys.stderr.write("Error: %s\n" % exc)
         return EXIT_USAGE
+    runs = batch["runs"]
     base = _pairs(batch.get("base_overrides"))
     params_path = batch.get("params")
     for r in runs:

@@ -1,9 +1,10 @@
 """The record of one pull-off run: what the loop found (:class:`RunResult`), the summary built from
-it (:func:`build_summary`), the files (:func:`write_record`) and the printed result line.
+it (:func:`build_summary`) and the printed result line.
 
-SI units.  The record schema (outcomes, exit status, log columns) is analysis.records.schema;
-the files are written atomically through analysis.records.io: ``<run_id>.csv`` (the log, one row
-per logged step, columns LOG_COLUMNS) beside ``<run_id>.json`` (the summary).  No YADE here.
+SI units.  The record schema (outcomes, exit status, log columns, summary fields) is
+analysis.records.schema and analysis.records.summary_fields; the files, ``<run_id>.csv`` (the
+log, one row per logged step, columns LOG_COLUMNS) beside ``<run_id>.json`` (the summary), are
+written atomically by analysis.records.summaries.write_record.  No YADE here.
 """
 import math
 import operator
@@ -13,7 +14,7 @@ from typing import List, Optional
 
 from analysis.numerics import stability
 from analysis.physics import references
-from analysis.records.io import atomic_write_json, atomic_write_text, json_clean, log_csv_text
+from analysis.records.io import json_clean
 from analysis.records.schema import (EXIT_STATUS, FINAL_HOLD, LOG_COLUMN_DOC, LOG_COLUMNS, LOG_INDEX, PHASE_NAMES,
                                      UNSTABLE, WALL_TIME)
 
@@ -261,16 +262,6 @@ def error_of(s):
     if e is None:
         return None, b, None
     return e, b, max(e, b if b is not None else 0.0)
-
-
-def write_record(out_dir, run_id, summary, rows):
-    """Write ``<out_dir>/<run_id>.csv`` (the log) and ``<run_id>.json`` (the summary), atomically."""
-    atomic_write_text(os.path.join(out_dir, run_id + ".csv"), log_csv_text(LOG_COLUMNS, rows))
-    atomic_write_json(os.path.join(out_dir, run_id + ".json"), summary)
-
-
-def summary_path(out_dir, run_id):
-    return os.path.join(out_dir, run_id + ".json")
 
 
 def result_line(s):
