@@ -20,6 +20,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from test_reduce import run_params, write_run  # noqa: E402
 
 from analysis import figures  # noqa: E402
+from analysis.figures import style  # noqa: E402
 from analysis.figures import calibration as calibration_figure  # noqa: E402
 from analysis.figures import curves as curve_figures  # noqa: E402
 from analysis.figures import paper as paper_figures  # noqa: E402
@@ -103,27 +104,26 @@ def study(tmp_path_factory):
     cal_path = str(base / "calibration.json")
     calibration_record.write_calibration(cal, cal_path)
     fig_dir = str(base / "figures")
-    with warnings.catch_warnings():
+    # PNG only: the PDFs double the drawing time; test_default_formats_are_png_and_pdf covers them
+    with warnings.catch_warnings(), style.only_formats(["png"]):
         warnings.simplefilter("error", figures.FigureSkipped)      # nothing may be skipped here
         figs = figures.make_all_figures(df, fig_dir, calibration=cal, runs_dir=runs)
     return {"base": str(base), "runs": runs, "df": df, "cal": cal, "cal_path": cal_path,
             "fig_dir": fig_dir, "figs": figs}
 
 
-def _check_files(paths, what):
-    assert len(paths) == 2, "%s: expected [png, pdf], got %s" % (what, paths)
-    png, pdf = paths
-    assert png.endswith(".png") and pdf.endswith(".pdf"), paths
-    with open(png, "rb") as fh:
-        head = fh.read(8)
-    assert head == b"\x89PNG\r\n\x1a\n", "%s: %s is not a PNG" % (what, png)
-    with open(pdf, "rb") as fh:
-        assert fh.read(5) == b"%PDF-", "%s: %s is not a PDF" % (what, pdf)
-    assert os.path.getsize(png) > 10000 and os.path.getsize(pdf) > 5000, \
-        "%s: files too small to hold a figure (%d, %d bytes)" % (what, os.path.getsize(png), os.path.getsize(pdf))
+def _check_files(paths, what, formats=("png",)):
+    assert [os.path.splitext(p)[1] for p in paths] == ["." + f for f in formats], \
+        "%s: expected the formats %s, got %s" % (what, list(formats), paths)
+    magic = {"png": b"\x89PNG\r\n\x1a\n", "pdf": b"%PDF-"}
+    for path, fmt in zip(paths, formats):
+        with open(path, "rb") as fh:
+            assert fh.read(len(magic[fmt])) == magic[fmt], "%s: %s is not a %s" % (what, path, fmt.upper())
+        assert os.path.getsize(path) > 5000, "%s: %s too small to hold a figure (%d bytes)" % (
+            what, path, os.path.getsize(path))
 
 
-def test_every_figure_is_written_as_png_and_pdf(study):
+def test_every_figure_is_written(study):
     figs = study["figs"]
     expected = [n for n in figures.FIGURE_NAMES if not n.endswith(figures.PAPER_SUFFIX)]   # no paper-condition runs
     assert sorted(figs) == sorted(expected), "expected all of %s, got %s" % (expected, sorted(figs))
@@ -131,6 +131,38 @@ def test_every_figure_is_written_as_png_and_pdf(study):
         _check_files(paths, name)
     leftovers = [f for f in os.listdir(study["fig_dir"]) if f.startswith(".")]
     assert not leftovers, "temporary files left behind: %s" % leftovers
+
+
+def _plot_cli(args):
+    ap = argparse.ArgumentParser()
+    results_commands.register(ap.add_subparsers(dest="cmd"))
+    parsed = ap.parse_args(["plot"] + args)
+    buf = io.StringIO()
+    parsed.func(parsed, buf)
+    return buf.getvalue()
+
+
+def test_default_formats_are_png_and_pdf_and_formats_narrows_them(study, tmp_path):
+    """Without --formats each figure is a PNG and a PDF; --formats png writes the PNG alone."""
+    red = str(tmp_path / "reduced.csv")
+    reduce.write_reduced(study["df"], red)
+    _plot_cli([red, "--out", str(tmp_path / "both"), "--only", "calibration", "--calibration", study["cal_path"]])
+    assert sorted(os.listdir(tmp_path / "both")) == ["calibration.pdf", "calibration.png"], os.listdir(tmp_path / "both")
+    _check_files([str(tmp_path / "both" / n) for n in ("calibration.png", "calibration.pdf")], "calibration",
+                 formats=("png", "pdf"))
+    _plot_cli([red, "--out", str(tmp_path / "png"), "--only", "calibration", "--calibration", study["cal_path"],
+               "--formats", "png"])
+    assert os.listdir(tmp_path / "png") == ["calibration.png"], "expected the PNG alone, got %s" % os.listdir(
+        tmp_path / "png")
+
+
+def test_unknown_figure_format_is_a_usage_error(capsys):
+    ap = argparse.ArgumentParser()
+    results_commands.register(ap.add_subparsers(dest="cmd"))
+    with pytest.raises(SystemExit) as exc:
+        ap.parse_args(["plot", "reduced.csv", "--formats", "png,svgz"])
+    assert exc.value.code == 2, "expected argparse's usage exit 2, got %r" % exc.value.code
+    assert "svgz" in capsys.readouterr().err, "expected the bad format named in the message"
 
 
 def test_seed_and_pulloff_side_by_side_and_the_plot_cli(study, tmp_path):

@@ -20,8 +20,8 @@ sys.path.insert(0, os.path.dirname(__file__))
 from test_reduce import write_run  # noqa: E402
 
 from analysis import figures  # noqa: E402
+from analysis.figures import style  # noqa: E402
 from analysis.config import params as params_mod  # noqa: E402
-from analysis.figures import paper as paper_figures  # noqa: E402
 from analysis.findings.paper import is_paper_material  # noqa: E402
 from analysis.findings.selection import fig2b_choice  # noqa: E402
 from analysis.findings import convergence as conv_mod  # noqa: E402
@@ -96,7 +96,7 @@ def limestone(tmp_path_factory):
     _write_runs(runs)
     df = reduce.reduce_runs(runs)
     reduce.write_reduced(df, os.path.join(results, "reduced.csv"))
-    with warnings.catch_warnings():
+    with warnings.catch_warnings(), style.only_formats(["png"]):   # the report embeds the PNGs only
         warnings.simplefilter("ignore", figures.FigureSkipped)
         figs = figures.make_all_figures(df, os.path.join(results, "figures"), runs_dir=runs)
     findings = convergence_findings(df, 1e-2)

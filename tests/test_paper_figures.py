@@ -10,6 +10,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from test_reduce import write_run  # noqa: E402
 
 from analysis import figures  # noqa: E402
+from analysis.figures import style  # noqa: E402
 from analysis.findings import ablation  # noqa: E402
 from analysis.records import reduce  # noqa: E402
 
@@ -59,7 +60,8 @@ def plotted(mixed):
             return real(fig, *args, **kwargs)
         with pytest.MonkeyPatch.context() as mp:
             mp.setattr(matplotlib.figure.Figure, "savefig", savefig)
-            figs = figures.make_all_figures(df, str(root / name), only=[name])
+            with style.only_formats(["png"]):
+                figs = figures.make_all_figures(df, str(root / name), only=[name])
         assert figs[name] and all(os.path.isfile(p) for p in figs[name]), "%s not written: %s" % (name, figs)
     return out
 

@@ -19,7 +19,7 @@ from analysis.run import calibrate
 from analysis.config import params
 from analysis.records import reduce, summaries
 from analysis.run import runner
-from analysis.run import study
+from analysis import study
 from analysis.config import sweep
 
 pytestmark = pytest.mark.yade

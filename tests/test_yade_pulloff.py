@@ -366,11 +366,10 @@ def test_cli_unstable_time_step(tmp_path, run_pulloff):
     assert s["peak_tensile_force_N"] is None and s["relative_error"] is None, "no force from an unstable run"
 
 
+# every bad option is tested on options.parse alone (tests/test_options_validity_schedule.py, no
+# YADE); here one of each kind (an argparse error, a parameter value) end to end: exit 2 and the line
 @pytest.mark.parametrize("args, needle", [
     (["--law", "foo"], "foo"),
-    (["--no-such-option", "1"], "--no-such-option"),
-    (["--dt-fraction", "abc"], "abc"),
-    (["--set", "jkr.no_such_key=1"], "jkr.no_such_key"),
     (["--set", "jkr.surface_energy_J_m2=-1"], "jkr.surface_energy_J_m2"),
 ])
 def test_cli_bad_input(tmp_path, args, needle, run_pulloff):

@@ -1,10 +1,12 @@
 """Subcommands on run output: reduce, convergence, plot, report (no YADE)."""
+import argparse
 import json
 import os
 import warnings
 
 from analysis.findings import convergence
 from analysis import figures
+from analysis.figures import style
 from analysis.records import reduce
 from analysis.cli.common import add_params_options, load_params
 from analysis.errors import InputValueError
@@ -71,7 +73,7 @@ def cmd_convergence(args, out):
 def cmd_plot(args, out):
     """Draw the figures of ``args`` into ``args.out``; list them (and any skipped) on ``out``."""
     df = reduce.load_table(args.reduced)
-    with warnings.catch_warnings(record=True) as caught:
+    with warnings.catch_warnings(record=True) as caught, style.only_formats(args.formats):
         warnings.simplefilter("always", figures.FigureSkipped)
         figs = figures.make_all_figures(df, args.out, calibration=args.calibration, runs_dir=args.runs,
                                         only=args.only or None)
@@ -82,6 +84,15 @@ def cmd_plot(args, out):
         if paths:
             out.write("%-14s %s\n" % (n, "  ".join(paths)))
 
+
+
+def _formats(text):
+    """The --formats list: known formats only (argparse reports a bad one as a usage error)."""
+    formats = [f.strip().lower() for f in text.split(",") if f.strip()]
+    bad = [f for f in formats if f not in style.FORMATS]
+    if bad or not formats:
+        raise argparse.ArgumentTypeError("figure format(s) %r: choose from %s" % (text, ", ".join(style.FORMATS)))
+    return formats
 
 
 def cmd_report(args, out):
@@ -109,7 +120,7 @@ def register(sub):
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.set_defaults(func=cmd_convergence)
 
-    p = sub.add_parser("plot", help="draw the figures (PNG and PDF) from a reduced table")
+    p = sub.add_parser("plot", help="draw the figures (PNG and PDF, --formats) from a reduced table")
     p.add_argument("reduced", metavar="REDUCED.csv", help="reduced table (python -m analysis reduce), or a runs directory")
     p.add_argument("--out", default=os.path.join("results", "figures"), metavar="DIR",
                    help="output folder (default results/figures)")
@@ -118,6 +129,9 @@ def register(sub):
                    help="runs directory, to find the logs (default: the runs_dir column of the table)")
     p.add_argument("--only", action="append", choices=figures.FIGURE_NAMES, metavar="NAME",
                    help="draw only this figure (repeatable): %s" % ", ".join(figures.FIGURE_NAMES))
+    p.add_argument("--formats", type=_formats, default=list(style.FORMATS), metavar="LIST",
+                   help="comma-separated file formats of each figure, from %s (default %s; PDF takes about "
+                        "as long as PNG again)" % (", ".join(style.FORMATS), ",".join(style.FORMATS)))
     p.set_defaults(func=cmd_plot)
 
     p = sub.add_parser("report", help="write results/report.md and a self-contained report.html "

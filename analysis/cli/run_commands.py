@@ -108,7 +108,7 @@ def cmd_calibrate(args, out):
 
 
 def cmd_study(args, out):
-    from analysis.run import study
+    from analysis import study
     p = load_params(args)
     results_dir = os.path.abspath(args.results_dir)
     status = {}

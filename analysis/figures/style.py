@@ -1,5 +1,6 @@
 """The look shared by the study's figures: the rc style, panel layout, axis finishing, the
 missing-data warning and the atomic PNG + PDF save.  matplotlib only (the Agg backend)."""
+import contextlib
 import functools
 import math
 import os
@@ -22,6 +23,9 @@ PANEL_SIZE = (6.2, 4.6)   # inches, one panel
 DPI = 150
 CONSTRAINED = False       # True: matplotlib's constrained layout (about 40 % slower)
 FORCE_LABEL = "largest tensile force [N]"
+#: The file formats every figure is saved in (:func:`save`); :func:`only_formats` narrows them.
+FORMATS = ("png", "pdf")
+_formats = list(FORMATS)
 #: Each law parameter as matplotlib mathtext: symbol, and axis label with its unit.
 PARAMETER_MATHTEXT = {"surface_energy_J_m2": r"$\gamma$", "energy_density_J_m3": r"$k$"}
 PARAMETER_AXIS_LABEL = {"surface_energy_J_m2": r"$\gamma$ [J/m$^2$]", "energy_density_J_m3": r"$k$ [J/m$^3$]"}
@@ -46,8 +50,24 @@ def skip(name, reason):
     return []
 
 
+@contextlib.contextmanager
+def only_formats(formats):
+    """Save the figures drawn inside the block in ``formats`` (a subset of :data:`FORMATS`) only:
+    PDF costs about as much as PNG again, and a quick look or a test needs one format."""
+    bad = [f for f in formats if f not in FORMATS]
+    if bad or not formats:
+        raise ValueError("figure formats %r: choose from %s" % (list(formats), ", ".join(FORMATS)))
+    before = list(_formats)
+    _formats[:] = [f for f in FORMATS if f in formats]
+    try:
+        yield
+    finally:
+        _formats[:] = before
+
+
 def save(fig, out_dir, name):
-    """Write ``fig`` as <name>.png and <name>.pdf (atomically) and close it; returns both paths.
+    """Write ``fig`` as <name>.png and <name>.pdf (atomically; :func:`only_formats` narrows them)
+    and close it; returns the paths.
 
     The layout is computed once: one draw runs the constrained layout and gives the tight
     bounding box (legends outside the axes included), which both formats then reuse, so each
@@ -59,7 +79,7 @@ def save(fig, out_dir, name):
     bbox = fig.get_tightbbox(fig.canvas.get_renderer()).padded(0.1)
     fig.set_layout_engine("none")
     paths = []
-    for ext in ("png", "pdf"):
+    for ext in _formats:
         path = os.path.join(out_dir, "%s.%s" % (name, ext))
         with atomic_file(path, binary=True) as fh:
             fig.savefig(fh, format=ext, dpi=DPI, bbox_inches=bbox)

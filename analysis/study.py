@@ -1,5 +1,8 @@
 """The whole study, one step after the other; each step reads only what the one before wrote.
 
+The orchestrator: it sits above every layer (it runs, reduces, finds, draws and reports), so it
+lives beside them, not in one of them; only the CLI imports it.
+
     params ──► sweeps ──► runs/ (YADE) ──► reduced.csv ──► convergence.csv
                                                   └──► calibration.json (YADE runs of its own)
                                                          └──► figures/ ──► report.md, report.html
