@@ -4,7 +4,7 @@
 Usage
     yade -n -x yade_scripts/run_batch.py BATCH.json OUT_DIR
 
-BATCH.json (the format analysis/run/runner.py writes):
+BATCH.json (the format analysis.records.batches writes):
     {"params": "params/default.yaml" (or null),
      "base_overrides": ["KEY=VALUE", ...] or [[KEY, VALUE], ...],
      "runs": [{"run_id": "ID" (or null: built from the parameters),
@@ -18,7 +18,7 @@ exception raised by driver.run, become the run's record OUT_DIR/<run_id>.json wi
 ``traceback_tail``, the resolved parameters when they exist, no force:
 analysis/records/failures.py), its ``RUN-RESULT`` line, and the batch goes on with the next run.
 Exit status 0 once every run was attempted, 2 for a bad batch file or arguments.  A process that
-dies (signal) is the runner's business (analysis/run/runner.py: RUN-START tells it which run).
+dies (signal) is the runner's business (analysis/run/local.py and accounting.py: RUN-START tells it which run).
 SI units throughout (see pulloff.py).
 """
 import os

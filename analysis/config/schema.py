@@ -129,7 +129,7 @@ SCHEMA = {
                                        "hold at the preload, in Rayleigh steps"),
     "simulation.tolerance": Spec(float, "-", _open_unit, 1e-6,
                                  "requested relative accuracy of the sampled peak: sets the plate speed near "
-                                 "the force extremum (speed schedule 'auto', analysis/numerics/schedule.py)"),
+                                 "the force extremum (speed schedule 'auto', analysis/simulation/schedule.py)"),
     "simulation.speed_schedule": Spec(str, "-", _choice(SPEED_SCHEDULES), "auto",
                                       "plate speed: auto (from the natural time sqrt(m/k) and the tolerance: "
                                       "fast_speed_ratio, ramp_natural_times, tolerance), fixed (speed_ratio, "

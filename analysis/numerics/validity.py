@@ -8,7 +8,7 @@ summary has the outcome ``outside-validity`` (analysis.records.schema), the reas
 
 The limits are HARD ones, near where the two-sphere scene stops describing two spheres at all;
 far below them lies the report's small-strain flag (a_0/R and delta_max/R < 0.1:
-analysis.figures.curves), which flags runs but never refuses one.
+analysis.findings.strain, drawn by analysis.figures.curves), which flags runs but never refuses one.
 
 - An overlap (a free sphere's seat on its plate, the sphere-sphere preload, the plate contact
   under the preload, the law's characteristic overlap) at most ``OVERLAP_LIMIT_RATIO`` = 0.75 R:

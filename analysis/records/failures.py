@@ -1,7 +1,7 @@
 """The record of a run that failed: outcome ``error`` (an exception while loading its parameters
 or in ``yade_scripts/driver.run``: written by ``yade_scripts/run_batch.py`` and ``pulloff.py``) or
 ``crashed`` (its YADE process died on the first try and on the retry: written by
-``analysis/run/runner.py``).  Standard library only (YADE's interpreter writes these records).
+``analysis/run/accounting.py``).  Standard library only (YADE's interpreter writes these records).
 
 The record is a summary ``<run_id>.json`` where the run's own would be, with the keys a reader
 needs (``run_id``, ``law``, ``protocol``, ``outcome``, ``outcome_reason``, ``exit_status``, the

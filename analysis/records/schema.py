@@ -28,7 +28,7 @@ WALL_TIME = "wall-time"
 #: record holds the message and the traceback's tail, no force (yade_scripts/run_batch.py).
 ERROR = "error"
 #: The YADE process died during the run (signal, non-zero exit) on its first try and on its
-#: retry in a new process: the record is written by analysis/run/runner.py, no force.
+#: retry in a new process: the record is written by analysis/run/accounting.py, no force.
 CRASHED = "crashed"
 #: The run's set-up crosses a validity limit of the scene or the law (analysis.numerics.validity,
 #: docs/physics.md#validity: an overlap or a contact radius a large fraction of the radius): refused
@@ -100,7 +100,7 @@ LOG_INDEX = {name: i for i, name in enumerate(LOG_COLUMNS)}
 #: Prefix of the one line per run that ``yade_scripts/run_batch.py`` prints on stdout.
 RESULT_PREFIX = "RUN-RESULT "
 #: Prefix of the line it prints as a run starts (``RUN-START "<run_id>"``): a process that dies
-#: died during the last run it started and did not finish (analysis/run/runner.py retries it).
+#: died during the last run it started and did not finish (analysis/run/accounting.py retries it).
 START_PREFIX = "RUN-START "
 #: The summary fields that line carries.
 HEADLINE = ("run_id", "law", "protocol", "outcome", "stable", "exit_status", "peak_tensile_force_N",

@@ -1,5 +1,5 @@
 """The fields of a run summary (``<run_id>.json``): every key a summary may carry, with its unit
-and meaning, in the order the driver writes them (yade_scripts/summary.py ``build_summary``),
+and meaning, in the order the driver writes them (analysis/simulation/summary.py ``build_summary``),
 then the keys only a failed run's record carries (analysis/records/failures.py).
 
 The companion of analysis.records.schema.LOG_COLUMN_DOC (the log's columns), in the same form:
@@ -96,7 +96,7 @@ SUMMARY_FIELD_DOC = {
     "params_file": "text; the parameter file's path (null: defaults)",
     "log": "text; the log CSV's file name, beside the summary (null: no log)",
     "log_columns": "dict; the log's columns: unit and meaning (schema.LOG_COLUMN_DOC)",
-    # --- the speed schedule (analysis.numerics.schedule describe())
+    # --- the speed schedule (analysis.simulation.schedule describe())
     "speed_schedule": "text; auto or fixed",
     "tolerance": "-; auto schedule: the relative error aimed at (null for fixed)",
     "natural_time_s": "s; the contact's natural time",

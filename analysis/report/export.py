@@ -87,13 +87,13 @@ CONVENTIONS = {
         "dmt": [],
     },
     "yade": {
-        "jkr": [_entry("this project's JKR user law (yade_scripts/laws.py)", "jkr.surface_energy_J_m2", "J/m2",
+        "jkr": [_entry("this project's JKR user law (analysis/simulation/laws.py)", "jkr.surface_energy_J_m2", "J/m2",
                        _same, _same, "gamma per surface, eqs (4)-(5)"),
                 _entry("Ip2_FrictMat_FrictMat_MindlinPhys + Law2_ScGeom_MindlinPhys_Mindlin(includeAdhesion=True)",
                        "gamma", "J/m2", _jkr_to_dmt_sphere, _dmt_facet,
                        "YADE has no built-in JKR: its Mindlin gamma is DMT's (pull-off 4 pi gamma R*), so "
                        "the same pull-off needs 3/4 of the JKR gamma; on a facet YADE uses R* = 2R/3")],
-        "linear": [_entry("this project's linear-cohesion user law (yade_scripts/laws.py)",
+        "linear": [_entry("this project's linear-cohesion user law (analysis/simulation/laws.py)",
                           "linear.energy_density_J_m3", "J/m3", _same, _same, "eqs (9)-(10)")],
         "dmt": [_entry("Ip2_FrictMat_FrictMat_MindlinPhys + Law2_ScGeom_MindlinPhys_Mindlin(includeAdhesion=True)",
                        "gamma", "J/m2", _same, _dmt_facet, "DMT pull-off 4 pi gamma R*; on a facet R* = 2R/3")],
