@@ -14,7 +14,6 @@ fails: at once when it starts it itself (``subprocess.Popen`` is wrapped for the
 the test when a process it started did (``yade`` and ``yade-batch`` on its PATH are stand-ins
 that refuse to run and leave a note).
 """
-import json
 import os
 import shutil
 import subprocess
@@ -28,6 +27,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 if ROOT not in sys.path:
     sys.path.insert(0, ROOT)
 
+from analysis.records import batches, summaries  # noqa: E402  (the records' own readers and writers)
+
 # YADE adds an active virtual environment's site-packages to its Debian interpreter, whose numpy
 # they may not match: the YADE subprocesses these tests start must not see VIRTUAL_ENV.
 os.environ.pop("VIRTUAL_ENV", None)
@@ -39,7 +40,6 @@ NO_YADE_BATCH_REASON = "'yade-batch' is not on PATH (Debian: apt-get install yad
 YADE_NAMES = ("yade", "yade-batch")
 PULLOFF = os.path.join(ROOT, "yade_scripts", "pulloff.py")
 RUN_BATCH = os.path.join(ROOT, "yade_scripts", "run_batch.py")
-RUN_START, RUN_RESULT = "RUN-START ", "RUN-RESULT "
 #: the fixtures that make a test need YADE (the marker follows them through fixture dependencies)
 YADE_FIXTURES = ("yade_exe", "yade_batch_exe")
 NOT_MARKED = "starts YADE but is not marked yade: request the yade_exe fixture"
@@ -209,11 +209,6 @@ def run_pulloff(yade_exe):
     return run
 
 
-def _read_json(path):
-    with open(path) as fh:
-        return json.load(fh)
-
-
 @pytest.fixture(scope="session")
 def run_yade_batch(yade_exe):
     """``run_yade_batch(cases, out_dir, check=True, timeout=600)``: the runs ``cases`` ({run_id:
@@ -224,21 +219,20 @@ def run_yade_batch(yade_exe):
     def run(cases, out_dir, check=True, timeout=600):
         out_dir = str(out_dir)
         spec = os.path.join(out_dir, "batch.json")
-        with open(spec, "w") as fh:
-            json.dump({"params": None, "runs": [{"run_id": k, "overrides": v} for k, v in cases.items()]}, fh)
+        batches.write_batch(spec, {"params": None, "runs": [{"run_id": k, "overrides": v} for k, v in cases.items()]})
         proc = subprocess.run([yade_exe, "-n", "-x", RUN_BATCH, spec, out_dir], cwd=ROOT, capture_output=True,
                               text=True, timeout=timeout, env=subprocess_env())
         assert not check or proc.returncode == 0, "run_batch.py: expected exit 0, got %d\n%s" % (
             proc.returncode, proc.stderr[-3000:])
         results = {}
         for line in proc.stdout.splitlines():
-            if line.startswith(RUN_RESULT):
-                r = json.loads(line[len(RUN_RESULT):])
-                results[r["run_id"]] = r
-        summaries = {}
+            parsed = batches.parse_line(line)
+            if parsed and parsed[0] == batches.RESULT:
+                results[parsed[1]["run_id"]] = parsed[1]
+        found = {}
         for rid in cases:
-            path = os.path.join(out_dir, rid + ".json")
-            summaries[rid] = _read_json(path) if os.path.exists(path) else None
-        return types.SimpleNamespace(proc=proc, summaries=summaries, results=results, dir=out_dir)
+            path = summaries.summary_path(out_dir, rid)
+            found[rid] = summaries.read_summary(path) if os.path.exists(path) else None
+        return types.SimpleNamespace(proc=proc, summaries=found, results=results, dir=out_dir)
     return run
 

@@ -1,13 +1,14 @@
 """Export to the DEM codes (analysis/report/export.py): for a hand-made calibration, each code's
 printed value equals the conversion written here from the code's documented convention, and each
 line names the code's parameter.  No YADE."""
-import json
 import math
 
 import pytest
 
 from analysis.cli import main
 from analysis.config import params
+from analysis.records.calibration import write_calibration
+from analysis.records.parameter_set import write_parameter_set
 from analysis.report import export
 
 R = 50e-6            # particle radius of params/default.yaml
@@ -93,7 +94,7 @@ def test_preload_limited_warning():
 
 def test_cli_export(tmp_path, capsys):
     path = tmp_path / "calibration.json"
-    path.write_text(json.dumps(calibration()))
+    write_calibration(calibration(), str(path))
     assert main(["export", "--code", "lammps", "--results-dir", str(tmp_path)]) == 0
     text = capsys.readouterr().out
     assert "gamma = %.6g J/m2" % GAMMA in text
@@ -107,8 +108,8 @@ def test_cli_export_takes_the_material_of_the_calibrations_results_folder(tmp_pa
     yaml_path = tmp_path / "other.yaml"
     yaml_path.write_text("extends: %s\nparticle:\n  youngs_modulus_Pa: {value: 5.0e+7, unit: Pa, source: measured}\n"
                          % params.DEFAULT_PARAMS)
-    (tmp_path / "calibration.json").write_text(json.dumps(calibration()))
-    (tmp_path / "parameter_set.json").write_text(json.dumps({"params_file": str(yaml_path)}))
+    write_calibration(calibration(), str(tmp_path / "calibration.json"))
+    write_parameter_set(str(tmp_path), {"params_file": str(yaml_path)})
     assert main(["export", "--code", "edem", "--calibration", str(tmp_path / "calibration.json")]) == 0
     text = capsys.readouterr().out
     assert "parameters %s" % yaml_path in text, "expected the folder's parameter file %s in: %s" % (yaml_path, text)

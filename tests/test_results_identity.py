@@ -17,7 +17,7 @@ import pytest
 
 from analysis import cli
 from analysis.config import params, sweep
-from analysis.records.io import atomic_write_json
+from analysis.records import summaries
 from analysis.run import identity, runner
 
 LIMESTONE = [("material.cohesion_Pa", 450.0), ("material.sauter_diameter_m", 20e-6),
@@ -42,9 +42,9 @@ def _fake_finished_runs(p, runs_dir):
     runs = sweep.expand(p)
     for r in runs:
         resolved = p.with_overrides(list(r.overrides.items()))
-        atomic_write_json(runner.summary_path(runs_dir, r.run_id),
-                          {"run_id": r.run_id, "law": resolved["simulation.law"], "outcome": "pulled-off",
-                           "peak_tensile_force_N": 1.0, "params": dict(resolved)})
+        summaries.write_summary(runs_dir, r.run_id,
+                                {"run_id": r.run_id, "law": resolved["simulation.law"], "outcome": "pulled-off",
+                                 "peak_tensile_force_N": 1.0, "params": dict(resolved)})
     return runs, _snapshot(runs_dir)
 
 
