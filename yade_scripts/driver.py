@@ -26,7 +26,7 @@ from analysis.simulation.runid import default_run_id
 from analysis.records.summaries import summary_path, write_record
 from analysis.simulation.summary import build_summary
 
-from . import scene, steppers
+from . import hole_steppers, scene, steppers
 
 
 def run(p, out_dir, run_id=None, write=True, scene_hook=None):
@@ -57,7 +57,8 @@ def _simulate(ctx, scene_hook):
     import yade.utils
     sc = build_scene(ctx, scene_hook)
     dt_rayleigh_yade = float(yade.utils.RayleighWaveTimeStep())
-    st = steppers.make_stepper(ctx, sc)
+    hole = ctx.protocol == "seed" and ctx.bodies.socket_shape == "hole"
+    st = (hole_steppers if hole else steppers).make_stepper(ctx, sc)
     start_velocity = ctx.schedule.start_velocity
     if start_velocity and ctx.protocol != "kinematic":
         # auto schedule: the approach starts at speed, the free upper sphere moving with its plate
@@ -76,7 +77,8 @@ def scene_spec(ctx):
                            plate_E=p["plate.youngs_modulus_Pa"], plate_nu=p["plate.poisson_ratio"],
                            gravity=b.gravity_m_s2, dt=ctx.time.dt_s, gap0=m.initial_gap_m, top_seat=m.top_seat_m,
                            bottom_seat=m.bottom_seat_m, socket_faces=b.socket_faces, socket_angle_deg=b.socket_angle_deg,
-                           dmt_gamma=ctx.reference.sphere_parameter if ctx.law == "dmt" else None)
+                           dmt_gamma=ctx.reference.sphere_parameter if ctx.law == "dmt" else None,
+                           socket_shape=b.socket_shape, hole_radius=b.hole_radius_m, plate_thickness=b.plate_thickness_m)
 
 
 def build_scene(ctx, scene_hook=None):

@@ -17,10 +17,18 @@ Geometry
   (``socket_angle_deg`` from the horizontal) below the centre, each tangent to the seated
   sphere at its own incentre.  The sphere rests on the faces; with the horizontal DOFs blocked
   every face sees the same overlap, so the user laws compute one face and multiply by the
-  number of faces (YADE's dmt computes every face).  Nearest other facets: the ring at 1.21 R
-  from a sphere's centre, the upper socket at 1.19 R from the lower sphere's: nothing but its
-  own socket touches a sphere.  A socket holds its sphere from below; socket contacts are
-  frictionless like every contact here.
+  number of faces (YADE's dmt computes every face).  The ring's hole edges are 1.21 R from the
+  axis: no sphere on the axis touches a ring.  The upper socket's lower face edges are 1.189 R
+  from the lower sphere's centre at touching: after a snap the lower sphere meets them, and the
+  user-law steppers compute that contact (and the upper sphere's with the lower socket) from the
+  exact geometry, analysis.simulation.plate_geometry (docs/physics.md#other-plate-contacts);
+  YADE's dmt gets it from its collider.  A socket holds its sphere from below; socket contacts
+  are frictionless like every contact here.
+- Plates with a circular hole (seed, ``simulation.socket_shape: hole``, the paper's geometry):
+  two coaxial parallel plates of thickness t, each with a hole of radius a < R drawn as a
+  polygon of ``HOLE_EDGES`` edges in its top and bottom surfaces; each sphere rests on the top
+  rim of its plate's hole.  The facets only draw the plates: the user-law steppers take the
+  exact circular rim (plate_geometry.HoleRim; yade_scripts/hole_steppers.py).
 
 Each plate contact (flat or socket face) is described for the driver as
 ``overlap = R - b - n_z (z_sphere - z_plate)`` with the face's unit normal z-component ``n_z``
@@ -43,6 +51,7 @@ the motion on the common axis neither can change the normal force.
 """
 import math
 
+from analysis.simulation import plate_geometry
 from yade import O, utils
 from yade.wrapper import (Bo1_Facet_Aabb, Bo1_Sphere_Aabb, ForceResetter, FrictMat,
                           Ig2_Facet_Sphere_ScGeom, Ig2_Sphere_Sphere_ScGeom, InsertionSortCollider,
@@ -54,10 +63,14 @@ from yade.wrapper import (Bo1_Facet_Aabb, Bo1_Sphere_Aabb, ForceResetter, FrictM
 PLATE_CENTRAL_INRADIUS = 2.0
 #: facets per flat plate: 1 (lean: the one a sphere touches) or 4 (that one inside a larger triangle)
 FLAT_PLATE_FACETS = 1
-#: seed sockets: hole radius of the flat ring, ring outer radius, face in-radius (sphere radii)
-RING_HOLE_RADIUS = 1.4   # hexagonal hole: its edges are 1.4 cos(30 deg) = 1.21 R from the axis
-RING_OUTER_RADIUS = 4.0
-SOCKET_FACE_INRADIUS = 0.3
+#: seed sockets: hole radius of the flat ring, ring outer radius, face in-radius (sphere radii),
+#: shared with the YADE-free geometry the steppers use (analysis.simulation.plate_geometry)
+RING_HOLE_RADIUS = plate_geometry.RING_HOLE_RADIUS   # hexagonal hole: its edges 1.21 R from the axis
+RING_OUTER_RADIUS = plate_geometry.RING_OUTER_RADIUS
+SOCKET_FACE_INRADIUS = plate_geometry.SOCKET_FACE_INRADIUS
+#: plates with a circular hole (simulation.socket_shape hole): edges of the polygon that draws the
+#: hole in each surface (the user-law steppers use the exact circle, plate_geometry.HoleRim)
+HOLE_EDGES = 24
 
 
 class PlateContactGeometry:
@@ -91,6 +104,9 @@ class SceneSpec:
         self.socket_faces = kw.get("socket_faces", 4)
         self.socket_angle_deg = kw.get("socket_angle_deg", 45.0)
         self.dmt_gamma = kw.get("dmt_gamma")    # sphere-sphere gamma for YADE's Ip2 (dmt only)
+        self.socket_shape = kw.get("socket_shape", "pyramid")   # seed: pyramid | hole
+        self.hole_radius = kw.get("hole_radius")                # seed, hole: a [m]
+        self.plate_thickness = kw.get("plate_thickness")        # seed, hole: t [m]
 
 
 class Scene:
@@ -184,6 +200,41 @@ def _socket_plate(z_ring, R, mat, n_faces, angle_deg):
     return ids, ref, faces
 
 
+def _hole_plate(z_top, R, a, t, mat):
+    """A flat plate of thickness ``t`` whose top surface is at ``z_top``, with a hole of radius
+    ``a``: two rings of facets (top and bottom surface), the hole a polygon of HOLE_EDGES edges
+    with its vertices on the circle.  For the view and YADE's bookkeeping only: the user-law
+    steppers take the exact rim (plate_geometry.HoleRim).  Returns (ids, top-surface reference id)."""
+    ids = []
+    r2 = RING_OUTER_RADIUS * R
+    for z in (z_top, z_top - t):
+        for k in range(HOLE_EDGES):
+            a0, a1 = 2 * math.pi * k / HOLE_EDGES, 2 * math.pi * (k + 1) / HOLE_EDGES
+            p = [(r * math.cos(ang), r * math.sin(ang), z) for r in (a, r2) for ang in (a0, a1)]
+            ids.append(O.bodies.append(utils.facet([p[0], p[2], p[3]], material=mat, fixed=True, wire=True)))
+            ids.append(O.bodies.append(utils.facet([p[0], p[3], p[1]], material=mat, fixed=True, wire=True)))
+    return ids, ids[0]
+
+
+def _hole_geometry(spec, sc, plate_mat):
+    """Seed with simulation.socket_shape hole: the two plates, coaxial and parallel, each sphere resting
+    on its plate's top rim with its seat overlap; returns (z_bottom, z_lower, z_upper, z_top)."""
+    R = spec.radius
+    rim = plate_geometry.HoleRim(R, spec.hole_radius, spec.plate_thickness)
+    z_bottom = 0.0
+    z_lower = z_bottom + rim.seat_height(spec.bottom_seat)
+    z_upper = z_lower + 2.0 * R + spec.gap0
+    z_top = z_upper - rim.seat_height(spec.top_seat)
+    sc.bottom_facets, sc.bottom_ref = _hole_plate(z_bottom, R, spec.hole_radius, spec.plate_thickness, plate_mat)
+    sc.top_facets, sc.top_ref = _hole_plate(z_top, R, spec.hole_radius, spec.plate_thickness, plate_mat)
+    # one circular rim contact per plate; its normal at the zero-overlap seat (the offset is not
+    # used: the steppers take the rim's exact geometry)
+    nz = rim.normal_z(0.0)
+    sc.bottom_contact = PlateContactGeometry(1, nz, math.nan, sc.bottom_facets[:HOLE_EDGES])
+    sc.top_contact = PlateContactGeometry(1, nz, math.nan, sc.top_facets[:HOLE_EDGES])
+    return z_bottom, z_lower, z_upper, z_top
+
+
 def _contact_geometry(face_vertices, facet_ids, sphere_center, z_plate, R, facing_up):
     """(faces, nz, b) of PlateContactGeometry from the facets' vertices, for the sphere centred
     at ``sphere_center`` when the plate is at ``z_plate``; checks that all faces agree.
@@ -220,7 +271,9 @@ def build(spec):
     plate_mat = O.materials.append(FrictMat(young=spec.plate_E, poisson=spec.plate_nu, density=spec.density,
                                             frictionAngle=0.0, label="plate"))
     # ============================ GEOMETRY ============================
-    if spec.protocol == "seed":
+    if spec.protocol == "seed" and spec.socket_shape == "hole":
+        z_bottom, z_lower, z_upper, z_top = _hole_geometry(spec, sc, plate_mat)
+    elif spec.protocol == "seed":
         alpha = math.radians(spec.socket_angle_deg)
         # Seat: overlap = R - b - nz (z - z_ring) with b = R for the zero-overlap seat (z = z_ring),
         # so a seat overlap d puts the centre d / cos(alpha) below the ring.
@@ -243,10 +296,11 @@ def build(spec):
         sc.top_facets, sc.top_ref, tfaces = _flat_plate(z_top, R, plate_mat)
         bottom_contact_ids = [sc.bottom_ref]
         top_contact_ids = [sc.top_ref]
-    # the bottom plate and every socket face the sphere above them; a flat top plate faces down
-    sc.bottom_contact = _contact_geometry(bfaces, bottom_contact_ids, (0.0, 0.0, z_lower), z_bottom, R, True)
-    sc.top_contact = _contact_geometry(tfaces, top_contact_ids, (0.0, 0.0, z_upper), z_top, R,
-                                       spec.protocol == "seed")
+    if sc.top_contact is None:
+        # the bottom plate and every socket face the sphere above them; a flat top plate faces down
+        sc.bottom_contact = _contact_geometry(bfaces, bottom_contact_ids, (0.0, 0.0, z_lower), z_bottom, R, True)
+        sc.top_contact = _contact_geometry(tfaces, top_contact_ids, (0.0, 0.0, z_upper), z_top, R,
+                                           spec.protocol == "seed")
     # Lower sphere: held by its plate (fixed) except in 'seed'; upper: free except in 'kinematic'.
     lower_free = spec.protocol == "seed"
     upper_free = spec.protocol != "kinematic"

@@ -154,14 +154,60 @@ class UserPulloff(Stepper):
         return d, F
 
 
-class UserSeed(Stepper):
-    """Both spheres free, each seated in the socket of its plate, gravity on."""
+class _OtherPlates:
+    """Mixin of the seed steppers: each sphere's contact with the other sphere's plate (the lower
+    sphere under the top plate, the upper sphere over the bottom one; docs/physics.md#other-plate-contacts).
+
+    The overlap is R - dist from analysis.simulation.plate_geometry (the exact geometry of the
+    plate seen from the axis), the force ``faces * F(overlap) * nz`` along the line from the
+    plate's nearest point to the centre, with the plate law of the configuration
+    (RunContext.contacts.lower_top / upper_bottom) and the damping of a plate contact (dashpot
+    or EDEM's).  It is computed only while the sphere is within the law's reach of the plate
+    (RunContext.bodies.lower_reaches_top_above_m, upper_reaches_bottom_below_m) or still in
+    contact with it: elsewhere it is exactly zero and no float operation of the step changes."""
+
+    def _init_other_plates(self, ctx):
+        b, c = ctx.bodies, ctx.contacts
+        self.x_dist, self.x_faces = b.plate_geometry.distance, b.plate_faces
+        self.x_lt, self.x_ub = c.lower_top, c.upper_bottom
+        self.x_lt_f, self.x_ub_f = c.lower_top.force, c.upper_bottom.force
+        lim = b.lower_reaches_top_above_m
+        self.x_lt_lim = math.inf if lim is None else lim
+        lim = b.upper_reaches_bottom_below_m
+        self.x_ub_lim = -math.inf if lim is None else lim
+        #: largest overlap of a sphere with the other plate over the steps it was computed [m]
+        #: (-inf: never within reach) and the steps it was in contact
+        self.other_plate_overlap_max = -math.inf
+        self.other_plate_contact_steps = 0
+
+    def _other(self, force, damping, dz, v_rel):
+        """Vertical force [N] of the other plate on a sphere ``dz`` above it moving at ``v_rel``
+        relative to it (``damping``: EDEM's normal damping object, None: the plate dashpot)."""
+        dist, nz = self.x_dist(dz)
+        d = self.R - dist
+        F = force(d)
+        if damping is not None:
+            F += damping(d, -nz * v_rel)      # overlap rate -d(dist)/dt = -nz v_rel
+        if d > self.other_plate_overlap_max:
+            self.other_plate_overlap_max = d
+        fz = self.x_faces * F * nz
+        if d > 0.0:
+            self.other_plate_contact_steps += 1
+            if damping is None:
+                fz -= self.c * v_rel
+        return fz
+
+
+class UserSeed(_OtherPlates, Stepper):
+    """Both spheres free, each seated in the socket of its plate, gravity on; each also against
+    the other plate (:class:`_OtherPlates`)."""
 
     def __init__(self, ctx, sc):
         Stepper.__init__(self, ctx, sc)
         c = ctx.contacts
         self.ss, self.top, self.bot = c.sphere, c.top, c.bottom
         self.f, self.ft, self.fb = c.sphere.force, c.top.force, c.bottom.force
+        self._init_other_plates(ctx)
 
     def advance(self, v, want_row):
         self.te.velocity = v   # read by the TranslationEngine during O.step()
@@ -182,6 +228,10 @@ class UserSeed(Stepper):
             fu -= self.c * (vu - v)
         if bot_on:
             fl -= self.c * vl
+        if zl - zt > self.x_lt_lim or self.x_lt.in_contact:
+            fl += self._other(self.x_lt_f, None, zl - zt, vl - v)
+        if zu - self.z_bot < self.x_ub_lim or self.x_ub.in_contact:
+            fu += self._other(self.x_ub_f, None, zu - self.z_bot, vu)
         setF = self.forces.setPermF
         setF(self.id_u, (0.0, 0.0, fu))
         setF(self.id_l, (0.0, 0.0, fl))
@@ -296,9 +346,14 @@ class UserSeedDamped(_DampedTotals, UserSeed):
         db_ = self.b_Rb - self.b_nz * (zl - self.z_bot)
         F_top = self.t_nf * (self.ft(dt_) + self.fdt(dt_, self.t_nz * (v - vu)))
         F_bot = self.b_nf * (self.fb(db_) + self.fdb(db_, -self.b_nz * vl))   # the bottom plate is fixed
+        fu, fl = F + self.t_nz * F_top, -F + self.b_nz * F_bot
+        if zl - zt > self.x_lt_lim or self.x_lt.in_contact:
+            fl += self._other(self.x_lt_f, self.fdt, zl - zt, vl - v)
+        if zu - self.z_bot < self.x_ub_lim or self.x_ub.in_contact:
+            fu += self._other(self.x_ub_f, self.fdb, zu - self.z_bot, vu)
         setF = self.forces.setPermF
-        setF(self.id_u, (0.0, 0.0, F + self.t_nz * F_top))
-        setF(self.id_l, (0.0, 0.0, -F + self.b_nz * F_bot))
+        setF(self.id_u, (0.0, 0.0, fu))
+        setF(self.id_l, (0.0, 0.0, fl))
         self.d, self.d_top, self.d_bot = d, dt_, db_
         self._track(F, F_top, F_bot)
         self.ss_on, self.top_on, self.bot_on = self.ss.in_contact, self.top.in_contact, self.bot.in_contact
@@ -403,10 +458,15 @@ def make_stepper(ctx, sc):
     """The stepper of the run's law and protocol; seats the user laws' plate contacts first."""
     if ctx.law == "dmt":
         return YadeDMT(ctx, sc)
+    seat_user_contacts(ctx)
+    steppers = USER_STEPPERS if ctx.contacts.sphere_damping is None else DAMPED_STEPPERS
+    return steppers[ctx.protocol](ctx, sc)
+
+
+def seat_user_contacts(ctx):
+    """Put the user laws' plate contacts of the free spheres into their seated state."""
     c, m = ctx.contacts, ctx.motion
     if ctx.protocol != "kinematic":
         c.top.seat(m.top_seat_m)
     if ctx.protocol == "seed":
         c.bottom.seat(m.bottom_seat_m)
-    steppers = USER_STEPPERS if c.sphere_damping is None else DAMPED_STEPPERS
-    return steppers[ctx.protocol](ctx, sc)

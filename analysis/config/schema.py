@@ -8,6 +8,7 @@ from analysis.physics.catalogue import LAWS, PROTOCOLS
 
 PRELOAD_KINDS = ("overlap_ratio", "overlap_m", "force_N")
 SPEED_SCHEDULES = ("auto", "fixed", "constant")
+SOCKET_SHAPES = ("pyramid", "hole")
 
 
 def _positive(v):
@@ -92,6 +93,20 @@ SCHEMA = {
     "plate.youngs_modulus_Pa": Spec(float, "Pa", _positive, _REQ, "plate Young's modulus",
                                      plausible=(1e5, 1e12)),
     "plate.poisson_ratio": Spec(float, "-", _poisson, _REQ, "plate Poisson's ratio"),
+    # The seed protocol's plates (docs/physics.md#hole-plates): null / pyramid leave the run ids
+    # of earlier studies as they were (analysis.simulation.runid.HASH_NEUTRAL).
+    "simulation.socket_shape": Spec(str, "-", _choice(SOCKET_SHAPES), "pyramid",
+                               "seed protocol: pyramid (inclined facets under each sphere, simulation.socket_*) or "
+                               "hole (the paper's flat plane with a circular hole: the sphere rests on the rim; "
+                               "needs simulation.hole_radius_m < R and simulation.plate_thickness_m; user laws only)"),
+    "simulation.hole_radius_m": Spec(float, "m", _positive, None,
+                                "seed, socket_shape hole: radius a of each plate's hole (must be < R; "
+                                "a = 0.5-0.9 R plausible for a hole that holds its particle)", True,
+                                plausible=(1e-8, 1e-2)),
+    "simulation.plate_thickness_m": Spec(float, "m", _positive, None,
+                              "seed, socket_shape hole: thickness t of each plate (the lower sphere must clear "
+                              "the upper plate at touching: t < 2 (R - sqrt(R^2 - a^2)), e.g. 0.27 R at a = 0.5 R)",
+                              True, plausible=(1e-9, 1e-2)),
     # Laws: the sphere-sphere parameter, and the plate-contact one (null: derived so that the
     # plate contact is simulation.plate_strength_factor times stronger than the sphere one).
     "jkr.surface_energy_J_m2": Spec(float, "J/m2", _positive, 0.05, "JKR surface energy gamma (per surface)",

@@ -55,6 +55,11 @@ SUMMARY_FIELD_DOC = {
     "plate_reference_force_N": "N; analytic pull-off of a sphere-plate contact",
     "top_plate_peak_tensile_force_N": "N; largest tension of the top plate contact",
     "bottom_plate_peak_tensile_force_N": "N; largest tension of the bottom plate contact",
+    "other_plate_clearance_m": ("m; seed: gap between the lower sphere and the upper plate (socket faces or hole rim) "
+                                "when the spheres just touch, the upper sphere on its seat (null otherwise)"),
+    "other_plate_max_overlap_m": ("m; seed, user laws: largest overlap of a sphere with the other sphere's plate "
+                                  "(> 0: it touched; null: never within the law's reach of it)"),
+    "other_plate_contact_steps": "-; seed, user laws: steps at which a sphere touched the other sphere's plate",
     "characteristic_overlap_m": "m; the law's overlap scale (speed schedule, sampling bound)",
     "breakoff": "text; jkr: the break-off criterion (jkr.breakoff; null for other laws)",
     "reference_points": "dict; the analytic curve's characteristic points (forces N, overlaps m)",

@@ -31,6 +31,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Callable, List, Optional
 
+from analysis.errors import InputValueError
 from analysis.numerics import stability
 from analysis.numerics import validity
 from analysis.physics import contact
@@ -39,6 +40,7 @@ from analysis.physics import dmt
 from analysis.physics import references
 
 from . import laws
+from . import plate_geometry
 from . import schedule as schedule_mod
 from .schedule import Schedule
 
@@ -74,6 +76,19 @@ class Bodies:
     gravity_reason: str            # one sentence for the summary
     gravity_m_s2: float            # the gravity applied (0 when off)
     weight_N: float                # one sphere's weight as applied (0 when gravity is off)
+    socket_shape: str = "pyramid"  # simulation.socket_shape (seed): pyramid | hole
+    hole_radius_m: Optional[float] = None   # simulation.hole_radius_m (seed, hole)
+    plate_thickness_m: Optional[float] = None  # simulation.plate_thickness_m (seed, hole)
+    # seed: the plates' geometry seen from a sphere on the axis (plate_geometry.SocketFace or
+    # HoleRim; None for flat plates), the same for both plates
+    plate_geometry: Any = None
+    # seed: gap between the lower sphere and the upper plate when the spheres just touch [m]
+    other_plate_clearance_m: Optional[float] = None
+    # seed: the lower sphere's height above the top plate (zl - zt) beyond which the top plate can
+    # act on it, and the upper sphere's above the bottom plate (zu - zb) below which the bottom
+    # plate can (None: never; docs/physics.md#other-plate-contacts)
+    lower_reaches_top_above_m: Optional[float] = None
+    upper_reaches_bottom_below_m: Optional[float] = None
 
 
 @dataclass
@@ -113,6 +128,11 @@ class Contacts:
     sphere_damping: Any = None
     top_damping: Any = None
     bottom_damping: Any = None
+    # seed, user laws: each sphere's contact with the OTHER plate (the lower sphere and the top
+    # plate, the upper sphere and the bottom plate): the plate law of the configuration; their
+    # damping is top_damping / bottom_damping (stateless, the same m* = m)
+    lower_top: Any = None
+    upper_bottom: Any = None
     notes: List[str] = field(default_factory=list)  # what the contact set-up decided (summary notes)
 
 
@@ -171,6 +191,7 @@ def resolve(p):
                      contacts=_contacts(law, ref, bodies, p["jkr.breakoff"], p["jkr.variant"]))
     _damping(ctx, p["simulation.restitution"])
     _seat(ctx)
+    _other_plates(ctx)
     ctx.validity = validity.violations(bodies.radius_m, _validity_quantities(ctx))
     ctx.schedule = Schedule(ctx)
     k_ref = contact.hertz_stiffness(char, bodies.plate_modulus_Pa, bodies.plate_radius_m)
@@ -207,20 +228,44 @@ def _bodies(p, law, protocol, setup, ref):
     g = p["simulation.gravity_m_s2"] if gravity_on else 0.0
     seed = protocol == "seed"
     socket_angle = p["simulation.socket_angle_deg"]
-    return Bodies(
+    shape = p["simulation.socket_shape"] if seed else "pyramid"
+    faces = p["simulation.socket_faces"] if seed else 1
+    nz = math.cos(math.radians(socket_angle)) if seed else None
+    geometry, a, t = None, None, None
+    if seed and shape == "hole":
+        a, t = _hole_parameters(p, law, R)
+        geometry = plate_geometry.HoleRim(R, a, t)
+        faces, nz = 1, geometry.normal_z(0.0)   # one circular rim contact; its normal at the zero-overlap seat
+    elif seed:
+        geometry = plate_geometry.SocketFace(R, socket_angle)
+    bodies = Bodies(
         radius_m=R, mass_kg=mass,
         sphere_modulus_Pa=setup["sphere_effective_modulus_Pa"], sphere_radius_m=setup["sphere_effective_radius_m"],
         plate_modulus_Pa=setup["plate_effective_modulus_Pa"],
         # a user law's plate contact has R* = R on a flat facet; YADE's dmt uses refR1 = 2R: 2R/3
         plate_radius_m=setup["plate_effective_radius_m"] if law != "dmt" else dmt.yade_facet_effective_radius(R),
         socket_faces=p["simulation.socket_faces"], socket_angle_deg=socket_angle,
-        plate_faces=p["simulation.socket_faces"] if seed else 1,
-        top_normal_z=math.cos(math.radians(socket_angle)) if seed else -1.0,
-        bottom_normal_z=math.cos(math.radians(socket_angle)) if seed else 1.0,
+        plate_faces=faces, top_normal_z=nz if seed else -1.0, bottom_normal_z=nz if seed else 1.0,
         # seed with socket_adhesion off: Hertz sockets, a plane with a hole that only supports its
         # particle; the lower sphere is then lifted off once the adhesion exceeds its weight
         socket_adhesion=(not seed) or p["simulation.socket_adhesion"] == "on",
-        gravity_on=gravity_on, gravity_reason=gravity_reason, gravity_m_s2=g, weight_N=mass * g)
+        gravity_on=gravity_on, gravity_reason=gravity_reason, gravity_m_s2=g, weight_N=mass * g,
+        socket_shape=shape, hole_radius_m=a, plate_thickness_m=t, plate_geometry=geometry)
+    return bodies
+
+
+def _hole_parameters(p, law, R):
+    """(hole radius, plate thickness) [m] of simulation.socket_shape hole, checked against R and the law."""
+    a, t = p["simulation.hole_radius_m"], p["simulation.plate_thickness_m"]
+    if a is None or t is None:
+        raise InputValueError("simulation.socket_shape hole needs simulation.hole_radius_m and simulation.plate_thickness_m")
+    if not a < R:
+        raise InputValueError("simulation.hole_radius_m = %g m must be below the sphere radius %g m (the sphere rests "
+                              "on the hole's rim)" % (a, R))
+    if law == "dmt":
+        raise InputValueError("simulation.socket_shape hole is for the user laws (jkr, linear, hertz): YADE's dmt would "
+                              "see the rim as polygon edges, not the exact circle the steppers use")
+    return a, t
 
 
 def _motion(p, char, reach_m):
@@ -250,9 +295,16 @@ def _contacts(law, ref, bodies, breakoff, variant):
     plate_law = law if bodies.socket_adhesion else "hertz"
     top = laws.make_user_contact(plate_law, ref.plate_parameter, Ep, Rp, R, breakoff, variant)
     bottom = laws.make_user_contact(plate_law, ref.plate_parameter, Ep, Rp, R, breakoff, variant)
+    # seed: each sphere against the other plate too, with the same plate law (the lower sphere
+    # meets the upper plate after a snap; docs/physics.md#other-plate-contacts)
+    cross = bodies.plate_geometry is not None
     return Contacts(sphere_curve_force=sphere.curve_force, plate_curve_force=top.curve_force,
                     plate_branch_start_m=0.0 if plate_law == "hertz" else top.branch_start(),
-                    sphere=sphere, top=top, bottom=bottom, variant=variant if law == "jkr" else "hysteretic")
+                    sphere=sphere, top=top, bottom=bottom, variant=variant if law == "jkr" else "hysteretic",
+                    lower_top=laws.make_user_contact(plate_law, ref.plate_parameter, Ep, Rp, R, breakoff, variant)
+                    if cross else None,
+                    upper_bottom=laws.make_user_contact(plate_law, ref.plate_parameter, Ep, Rp, R, breakoff, variant)
+                    if cross else None)
 
 
 def _damping(ctx, e):
@@ -285,7 +337,12 @@ def _seat(ctx):
         if not free:
             return 0.0
         target = b.weight_N / (b.plate_faces * nz)   # per face, signed normal force
-        d = stability.equilibrium_overlap(c.plate_curve_force, c.plate_branch_start_m, target,
+        curve = c.plate_curve_force
+        if b.socket_shape == "hole":
+            # the rim contact's normal tilts with the overlap: F(d) nz(d) = weight exactly
+            rim, plate_force = b.plate_geometry, c.plate_curve_force
+            curve = lambda d: plate_force(d) * rim.normal_z(d) / nz   # noqa: E731
+        d = stability.equilibrium_overlap(curve, c.plate_branch_start_m, target,
                                           ctx.characteristic_overlap_m, 1e-13)
         if d is None:
             if ctx.law == "dmt":
@@ -300,6 +357,30 @@ def _seat(ctx):
         return d
     m.top_seat_m = seat(ctx.protocol != "kinematic", b.top_normal_z)
     m.bottom_seat_m = seat(ctx.protocol == "seed", b.bottom_normal_z)
+
+
+def _other_plates(ctx):
+    """Seed: the clearance between the lower sphere and the upper plate at touching, and the
+    heights from which each sphere is within reach of the other plate (plate_geometry.reach_limit:
+    the plate law's attraction range, |delta_c| for EDEM's V1, else 0)."""
+    b, m, c = ctx.bodies, ctx.motion, ctx.contacts
+    g = b.plate_geometry
+    if g is None:
+        return
+    R = b.radius_m
+    if b.socket_shape == "hole":
+        b.other_plate_clearance_m = plate_geometry.hole_clearance(R, b.hole_radius_m, b.plate_thickness_m, m.top_seat_m)
+    else:
+        b.other_plate_clearance_m = plate_geometry.socket_clearance(R, b.socket_angle_deg, m.top_seat_m)
+    if not b.other_plate_clearance_m > 0.0:
+        raise InputValueError("the upper plate blocks the lower sphere before the spheres touch (clearance %.4g m): "
+                              "with simulation.socket_shape hole the plate must be thinner than 2 (R - sqrt(R^2 - a^2))"
+                              % b.other_plate_clearance_m)
+    # the plate law attracts across a gap only as EDEM's V1 with adhesive sockets
+    v1 = c.lower_top is not None and ctx.law == "jkr" and c.variant == "edem-v1" and b.socket_adhesion
+    reach = -c.lower_top.curve.edem_cutoff_overlap if v1 else 0.0
+    b.lower_reaches_top_above_m = plate_geometry.reach_limit(g, reach, -4.0 * R, R)
+    b.upper_reaches_bottom_below_m = plate_geometry.reach_limit(g, reach, 4.0 * R, -R)
 
 
 def _validity_quantities(ctx):

@@ -18,7 +18,10 @@ def stepper_totals(st):
     """The RunResult fields the stepper tracked itself."""
     return {"top_plate_tension_N": st.top_tension_max, "bottom_plate_tension_N": st.bottom_tension_max,
             "final_tension_N": -st.F, "curve_max_deviation_N": st.curve_max_dev,
-            "total_tension_N": st.total_tension_max}
+            "total_tension_N": st.total_tension_max,
+            # seed user-law steppers only (yade_scripts/steppers.py _OtherPlates)
+            "other_plate_overlap_m": getattr(st, "other_plate_overlap_max", None),
+            "other_plate_contact_steps": getattr(st, "other_plate_contact_steps", None)}
 
 
 def outside_validity(ctx):

@@ -11,9 +11,15 @@ def _fmt(v):
     return ("%.6g" % v) if isinstance(v, float) else str(v)
 
 
+#: Parameters added after run ids were first stored, with the value that means "as before": a
+#: parameter at that value is left out of the hash, so the runs of earlier studies keep their ids.
+HASH_NEUTRAL = {"simulation.socket_shape": "pyramid", "simulation.hole_radius_m": None, "simulation.plate_thickness_m": None}
+
+
 def params_hash(p):
-    """First 8 hex digits of the SHA-1 of the parameters as sorted JSON."""
-    text = json.dumps({k: p[k] for k in sorted(p)}, sort_keys=True, default=str)
+    """First 8 hex digits of the SHA-1 of the parameters as sorted JSON (HASH_NEUTRAL values left out)."""
+    text = json.dumps({k: p[k] for k in sorted(p) if k not in HASH_NEUTRAL or p[k] != HASH_NEUTRAL[k]},
+                      sort_keys=True, default=str)
     return hashlib.sha1(text.encode()).hexdigest()[:8]
 
 

@@ -66,6 +66,8 @@ class RunResult:
     rows: list                                # the log rows (LOG_COLUMNS order)
     curve_max_deviation_N: Optional[float] = None  # dmt: largest |YADE force - analytic curve| per step
     total_tension_N: Optional[float] = None   # largest tensile total force with damping (None: = peak_tension_N)
+    other_plate_overlap_m: Optional[float] = None  # seed: largest overlap of a sphere with the other plate (-inf: never near)
+    other_plate_contact_steps: Optional[int] = None  # seed: steps a sphere touched the other plate
     loop_time_s: float = 0.0
     wall_time_s: float = 0.0
     dt_rayleigh_yade_s: Optional[float] = None
@@ -172,6 +174,11 @@ def _notes(ctx, result):
             + result.notes + ([DMT_NOTE] if ctx.law == "dmt" else []))
 
 
+def _finite(x):
+    """``x`` if it is a finite number, else None."""
+    return x if x is not None and math.isfinite(x) else None
+
+
 def build_summary(p, ctx, result, run_id):
     """The summary dict of a run (JSON-ready: non-finite floats as None); key order as written."""
     # no force from an unstable run, nor from one cut by the wall-clock limit (unfinished); only
@@ -206,6 +213,9 @@ def build_summary(p, ctx, result, run_id):
     s.update({
         "top_plate_peak_tensile_force_N": None if unstable else result.top_plate_tension_N,
         "bottom_plate_peak_tensile_force_N": None if unstable else result.bottom_plate_tension_N,
+        "other_plate_clearance_m": ctx.bodies.other_plate_clearance_m,
+        "other_plate_max_overlap_m": _finite(result.other_plate_overlap_m),
+        "other_plate_contact_steps": result.other_plate_contact_steps,
         "characteristic_overlap_m": ctx.characteristic_overlap_m,
         "breakoff": ctx.breakoff if ctx.law == "jkr" else None,
         "reference_points": ctx.reference.points,
