@@ -5,6 +5,7 @@
 #   ./run_all.sh --profile quick    the CI-sized study; any option of 'python3 -m analysis study'
 #                                   passes through: --results-dir DIR, --jobs N, --force, --runner
 #   ./run_all.sh test [PYTEST ARGS] run the test suite
+#   ./run_all.sh test-fast [ARGS]   the tests that start no YADE, on every core (pytest-xdist)
 #   ./run_all.sh setup              only install what is missing
 #
 # Every command first installs what is missing (Debian 12: YADE and the Python packages from
@@ -21,7 +22,7 @@ export MPLBACKEND=Agg
 unset VIRTUAL_ENV
 
 DEBIAN_PACKAGES=(yade python3-numpy python3-yaml python3-pandas python3-matplotlib python3-scipy python3-markdown
-                 python3-pytest python3-distributed)
+                 python3-pytest python3-pytest-xdist python3-distributed)
 
 missing_packages() {
     local missing=()
@@ -30,7 +31,7 @@ missing_packages() {
     local mod pkg
     for pair in numpy:python3-numpy yaml:python3-yaml pandas:python3-pandas \
                 matplotlib:python3-matplotlib scipy:python3-scipy markdown:python3-markdown \
-                pytest:python3-pytest distributed:python3-distributed; do
+                pytest:python3-pytest xdist:python3-pytest-xdist distributed:python3-distributed; do
         mod=${pair%%:*}; pkg=${pair##*:}
         if [ -x "$PYTHON" ] && ! "$PYTHON" -c "import $mod" >/dev/null 2>&1; then
             missing+=("$pkg")
@@ -65,6 +66,11 @@ run_tests() {
     "$PYTHON" -m pytest -ra "$@" tests
 }
 
+run_fast_tests() {
+    # one worker per core; a test file stays on one worker, so its module fixtures are made once
+    "$PYTHON" -m pytest -ra -m "not yade" -n auto --dist loadfile "$@" tests
+}
+
 run_study() {
     "$PYTHON" -m analysis study "$@"
 }
@@ -72,6 +78,7 @@ run_study() {
 case "${1:-}" in
     setup) setup ;;
     test) shift; setup; run_tests "$@" ;;
-    -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//' ;;
+    test-fast) shift; setup; run_fast_tests "$@" ;;
+    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//' ;;
     *) setup; run_study "$@" ;;
 esac
