@@ -142,16 +142,20 @@ def _lifted_lines(runs, W):
         return ["- **Lift-off**: no run left its socket.", ""]
     s = seed_findings.stage_summary(lifted, W)
     n_snap = s["peak_at"].get(seed_findings.PEAK_SNAP_IN, 0)
-    compressed = sum(1 for x in lifted if x.get("final_N") is not None and x["final_N"] > 0)
+    final = [x["final_N"] for x in lifted if x.get("final_N") is not None]
+    compressed = [F for F in final if F > 0]
+    tension = [F for F in final if F <= 0]
     return ["- **Lift-off** (%d runs; %s; outcomes %s; %s): the lower sphere left its socket %s steps after the "
             "first contact, pulled up by the snap-in tension (%s × W). In %d of the %d runs the largest tension is "
             "at the first contact step: the snap-in, %s × F_c (%s × the law's first-contact force, %s), "
             "not the weight and inertia of a hanging sphere. At the last logged step %d of them had the sphere-sphere "
-            "contact in compression (force %s N, positive), not in tension as a hanging sphere's contact would be."
+            "contact in compression (force %s N), not in tension as a hanging sphere's contact would be%s."
             % (len(lifted), _sockets(lifted), _counts(s["by_outcome"]), TABLE_RUNS, _span(s["lift_off_after_steps"]),
                _span((min(x["snap_in_N"] for x in lifted) / W, max(x["snap_in_N"] for x in lifted) / W), 3),
                n_snap, len(lifted), _span(_snap_in_ratio(lifted)), _span(s["snap_in_over_first_contact"], 5),
-               "; ".join(FIRST_CONTACT_WORDS.get(l, "–") for l in _laws(lifted)), compressed, _span(s["final_N"], 3)),
+               "; ".join(FIRST_CONTACT_WORDS.get(l, "–") for l in _laws(lifted)), len(compressed),
+               _span((min(compressed), max(compressed)), 3) if compressed else "–",
+               "; %d in tension (%s N)" % (len(tension), _span((min(tension), max(tension)), 3)) if tension else ""),
             ""]
 
 
