@@ -124,6 +124,10 @@ def test_relative_change_is_zero_safe():
     assert math.isnan(ablation.relative_change(math.nan, 1.0))
 
 
+#: hand-made target forces (F_vdW,1, F_vdW,2) [N]: the floor of the steepness test is 1e-3 x 2e-6 = 2e-9 N
+TARGETS_N = (2e-6, 5e-6)
+
+
 def test_table_measures_against_hand_values():
     # clean: F = c gamma at every dt (no dt dependence, slope 1); full: the read-out F(40 %) =
     # 1.5 F(1 %) and a jump by 10 between 150 and 200 J/m2 (slope ln 10 / ln(200/150) = 8.004);
@@ -135,18 +139,90 @@ def test_table_measures_against_hand_values():
             f = 1e-6 * (10.0 if g >= 200 else 1.0) * (1.5 if dt == 0.4 else 1.0)
             rows.append(row(FULL_PARAMS, g, dt, readout_force_N=f, sampled_peak_tensile_force_N=2e-4 * g))
     rows.append(row(FULL_PARAMS, 300.0, 0.4, outcome="unstable", readout_force_N=None))
-    t = ablation.ablation_table(pd.DataFrame(rows)).set_index("configuration")
+    t = ablation.ablation_table(pd.DataFrame(rows), TARGETS_N).set_index("configuration")
     clean, full = t.loc[ablation.CLEAN], t.loc[ablation.FULL]
     assert clean["dt_change_max_readout"] == pytest.approx(0.0, abs=1e-12), "clean: no dt dependence expected"
     assert clean["steepest_slope_readout"] == pytest.approx(1.0, rel=1e-12), "clean: slope 1 expected"
-    assert not clean["steep_near_200_readout"] and not clean["micronewton_readout"]
+    assert not clean["steep_near_200_readout"] and not clean["targets_in_steep_change_readout"], \
+        "clean: no steep change, so no target inside one, expected"
     assert full["dt_change_max_readout"] == pytest.approx(0.5 / 1.5, rel=1e-12), \
         "full: |F(40 %) - F(1 %)| / F(40 %) = 1/3 expected"
     assert full["lower_at_small_dt_readout"] == 4, "the read-out is lower at 1 % for all four gammas"
     assert full["steepest_slope_readout"] == pytest.approx(math.log(10) / math.log(200 / 150), rel=1e-12)
-    assert full["steep_near_200_readout"] and full["micronewton_readout"]
+    assert full["steep_near_200_readout"] and full["targets_in_steep_change_readout"], \
+        "full: a steep step 150 -> 200 J/m2 from 1e-6 to 1e-5 N holding the targets 2e-6 and 5e-6 N expected"
+    assert full["steep_gamma_readout"] == (150.0, 200.0) and full["steep_force_N_readout"] == pytest.approx(
+        (1e-6, 1e-5), rel=1e-12), "steep change 150 -> 200 J/m2, 1e-6 -> 1e-5 N expected"
     assert (full["force_min_N_readout"], full["force_max_N_readout"]) == pytest.approx((1e-6, 1e-5), rel=1e-12)
     assert full["steepest_slope_largest"] == pytest.approx(1.0, rel=1e-12)
-    assert not full["steep_near_200_largest"] and not full["micronewton_largest"]
+    assert not full["steep_near_200_largest"] and not full["targets_in_steep_change_largest"]
     assert (full["dt_small_readout"], full["dt_large_readout"], full["dt_main"]) == (0.01, 0.4, 0.02)
     assert full["runs"] == 13 and "unstable 1" in full["outcomes"], full["outcomes"]
+
+
+def test_a_jump_from_zero_is_steep_on_the_log_scale_with_its_floor():
+    # 0 at 100 and 150 J/m2, then 1e-6 N: with the zeros at the floor 1e-3 x 5e-7 = 5e-10 N the step
+    # 150 -> 200 has slope ln(1e-6 / 5e-10) / ln(200 / 150) = 26.42 (dropping the zeros would leave
+    # 200 -> 300 alone, slope ln 1.5 / ln 1.5 = 1: not steep)
+    series = {100.0: 0.0, 150.0: 0.0, 200.0: 1e-6, 300.0: 1.5e-6}
+    targets = (5e-7, 1e-6)
+    floor = ablation.force_floor(targets)
+    assert floor == pytest.approx(5e-10, rel=1e-15), "floor 1e-3 x min(targets) = 5e-10 N expected, got %g" % floor
+    s = ablation.steep_change(series, floor, targets)
+    expected = math.log(1e-6 / 5e-10) / math.log(200.0 / 150.0)
+    assert s["steepest_slope"] == pytest.approx(expected, rel=1e-12), \
+        "slope %.4g expected with the zeros at the floor %g N, got %s" % (expected, floor, s["steepest_slope"])
+    assert s["steep"] and s["steep_gamma"] == (150.0, 200.0) and s["steep_force_N"] == (0.0, 1e-6), \
+        "a steep change 150 -> 200 J/m2 from 0 to 1e-6 N expected (floor %g N), got %s" % (floor, s)
+    assert s["targets_inside"] is True, "targets 5e-7 and 1e-6 N inside [0, 1e-6] N expected"
+    out = ablation.steep_change(series, floor, (5e-7, 2e-6))
+    assert out["targets_inside"] is False, "target 2e-6 N outside [0, 1e-6] N: 'no' expected"
+
+
+def test_a_drop_to_zero_is_steep_too_and_all_zeros_are_flat():
+    s = ablation.steep_change({190.0: 3e-6, 200.0: 0.0}, 1e-9, (1e-6, 2e-6))
+    expected = math.log(1e-9 / 3e-6) / math.log(200.0 / 190.0)
+    assert s["steepest_slope"] == pytest.approx(expected, rel=1e-12) and s["steep"], \
+        "a drop 3e-6 N -> 0 (floor 1e-9 N) is steep with slope %.4g, got %s" % (expected, s)
+    assert s["targets_inside"] is True, "targets 1e-6 and 2e-6 N inside [0, 3e-6] N expected"
+    flat = ablation.steep_change({100.0: 0.0, 200.0: 0.0, 300.0: 0.0}, 1e-9, (1e-6, 2e-6))
+    assert flat["steepest_slope"] == 0.0 and not flat["steep"] and flat["targets_inside"] is False, \
+        "zero forces everywhere (all at the floor 1e-9 N): slope 0, not steep, expected; got %s" % flat
+
+
+def test_slope_one_is_not_steep_whatever_the_targets():
+    series = {g: 1e-8 * g for g in (100.0, 150.0, 200.0, 250.0, 300.0)}   # F = c gamma: slope 1
+    s = ablation.steep_change(series, 1e-9, (1e-6, 2e-6))
+    assert s["steepest_slope"] == pytest.approx(1.0, rel=1e-12), "F proportional to gamma: slope 1 expected"
+    assert not s["steep"] and s["targets_inside"] is False, \
+        "slope 1 is not steep (> %g needed), so the targets 1e-6, 2e-6 N (inside its forces) are 'no'" % ablation.STEEP_SLOPE
+
+
+def test_steep_change_spans_its_neighbouring_steep_steps():
+    # two steep steps in a row (x10 each over 180 -> 200 -> 220) then a slope-1 step: the steep change
+    # is 180 -> 220 J/m2, forces 1e-7 to 1e-5 N
+    series = {160.0: 0.9e-7, 180.0: 1e-7, 200.0: 1e-6, 220.0: 1e-5, 300.0: 1e-5 * 300.0 / 220.0}
+    s = ablation.steep_change(series, 1e-9, (1e-6, 6.77e-6))
+    assert s["steep_gamma"] == (180.0, 220.0) and s["steep_force_N"] == (1e-7, 1e-5), \
+        "steep change 180 -> 220 J/m2, F 1e-7 -> 1e-5 N expected, got %s" % s
+    assert s["targets_inside"] is True
+
+
+def test_the_report_states_the_floor_and_the_target_criterion():
+    from analysis.config import params as params_mod
+    from analysis.physics import references
+    from analysis.report import ablation_section
+    p = params_mod.load(None, profile="paper")
+    t = references.target_forces(p)
+    rows = [row(FULL_PARAMS, g, dt, readout_force_N=(0.0 if g < 200 else 2e-5), sampled_peak_tensile_force_N=1e-4 * g)
+            for g in (100.0, 150.0, 200.0, 300.0) for dt in (0.01, 0.02, 0.4)]
+    text = "\n".join(ablation_section.section(pd.DataFrame(rows), p))
+    floor = 1e-3 * min(t["F_vdW1_N"], t["F_vdW2_N"])
+    assert ablation.force_floor((t["F_vdW1_N"], t["F_vdW2_N"])) == pytest.approx(floor, rel=1e-15)
+    assert "1.07e-09 N" in text, "the floor 1e-3 x F_vdW,1 = %.3g N expected in the section" % floor
+    assert "F_vdW,1 and F_vdW,2 inside the steep change?" in text and "µN?" not in text
+    # the read-out jumps 0 -> 2e-5 N at 150 -> 200 J/m2: steep, both targets (1.07e-6, 6.77e-6 N) inside
+    assert "With the configuration's own read-out, the target forces F_vdW,1 and F_vdW,2 lie inside that steep " \
+           "change in: EDEM-faithful" in text, "the EDEM-faithful read-out shows the targets inside its steep change"
+    assert "With the largest saved sample, the target forces F_vdW,1 and F_vdW,2 lie inside that steep change " \
+           "in: none" in text, "the largest saved sample (slope 1) shows no steep change"

@@ -25,9 +25,10 @@ For each configuration :func:`ablation_table` measures, at the swept surface ene
 steps, for its read-out and for the largest saved sample: how much the force changes between the
 smallest and the largest time step (the paper: 1 % and 40 % of the Rayleigh step; relative to
 the larger of the two, so a force of 0 at both is no change), whether it changes steeply near
-200 J/m2 (the largest log-log slope d ln F / d ln gamma between neighbouring surface energies of
-100-300 J/m2 at the paper's 2 %; the JKR pull-off has slope 1), and the range of the forces at 100-500 J/m2, to be
-compared with the paper's micro-newtons.  Data only: the report words it.
+200 J/m2 and whether the paper's target forces lie inside that steep change (:func:`steep_change`:
+log-log slopes between neighbouring surface energies of 100-300 J/m2 at the paper's 2 %, zero
+forces kept on the log scale at the floor :func:`force_floor`; the JKR pull-off has slope 1), and
+the range of the forces at 100-500 J/m2.  Data only: the report words it.
 """
 import math
 
@@ -51,13 +52,19 @@ FACTORS = (
 NOT_IN_CLEAN = frozenset({"particle-plate adhesion"})
 FULL, CLEAN = "EDEM-faithful", "clean pull-off"
 
-#: The paper's claims the table is read against: dt fractions, the steep range, micro-newtons.
+#: The paper's claims the table is read against: dt fractions, the surface energies of the steep
+#: change, the window of the force range shown.
 PAPER_DT_FRACTIONS = (0.01, 0.40)
 PAPER_MAIN_DT_FRACTION = 0.02
 STEEP_RANGE_J_M2 = (100.0, 300.0)
-MICRONEWTON_RANGE_J_M2 = (100.0, 500.0)
-#: A local log-log slope above this counts as a "steep change" (the JKR pull-off has slope 1).
+FORCE_RANGE_J_M2 = (100.0, 500.0)
+#: A local log-log slope |d ln F / d ln gamma| above this counts as a "steep change" (the JKR
+#: pull-off has slope 1).
 STEEP_SLOPE = 2.0
+#: The floor a force of 0 takes on the log scale of the steepness test, as a fraction of the
+#: smallest target force (docs/physics.md#ablation): 1e-3 x F_vdW,1 = 1.07e-9 N for the paper's
+#: material, below the weight of one bead (1.28e-8 N), the smallest force the test resolves.
+FORCE_FLOOR_FRACTION = 1e-3
 
 
 def _value(row, key):
@@ -204,36 +211,69 @@ def _dt_change(sub, col):
     return float(np.median(changes)), float(np.max(changes)), lower_at_small, lo, hi
 
 
-def _steepest_slope(sub, col, dt):
-    """The largest d ln F / d ln gamma between neighbouring gammas of STEEP_RANGE_J_M2 at the
-    time step ``dt`` (None with fewer than two positive forces there)."""
-    g = sub[(sub["dt_fraction"] == dt) & sub["surface_energy_J_m2"].between(*STEEP_RANGE_J_M2)]
-    g = g.groupby("surface_energy_J_m2")[col].mean()
-    g = g[g > 0]
+def force_floor(targets_N):
+    """The force a 0 takes on the log scale of the steepness test [N]: FORCE_FLOOR_FRACTION x the
+    smallest target force."""
+    return FORCE_FLOOR_FRACTION * min(targets_N)
+
+
+def steep_change(forces_by_gamma, floor_N, targets_N):
+    """The steep change of a force series ``{gamma [J/m2]: F [N]}`` (missing forces left out), as a
+    dict: ``steepest_slope`` (the signed d ln F / d ln gamma of largest magnitude between
+    neighbouring gammas, F clipped below at ``floor_N`` so that a jump from 0 to F is the steepest
+    change there is; None with fewer than two forces), ``steep`` (its magnitude above STEEP_SLOPE),
+    ``steep_gamma`` (the first and last gamma of the steep change: the run of neighbouring steps
+    steeper than STEEP_SLOPE, in the same direction, that holds the steepest step), ``steep_force_N``
+    (the smallest and largest unclipped force at those ends) and ``targets_inside`` (every target
+    force within that closed interval; False when nothing is steep)."""
+    g = pd.Series(forces_by_gamma, dtype=float).dropna().sort_index()
+    out = {"steepest_slope": None, "steep": None, "steep_gamma": None, "steep_force_N": None,
+           "targets_inside": None}
     if len(g) < 2:
-        return None
-    x, y = np.log(g.index.to_numpy(float)), np.log(g.to_numpy(float))
-    return float(np.max(np.diff(y) / np.diff(x)))
+        return out
+    x = np.log(g.index.to_numpy(float))
+    y = np.log(np.maximum(g.to_numpy(float), floor_N))
+    slopes = np.diff(y) / np.diff(x)
+    i = int(np.argmax(np.abs(slopes)))
+    out["steepest_slope"] = float(slopes[i])
+    out["steep"] = bool(abs(slopes[i]) > STEEP_SLOPE)
+    if not out["steep"]:
+        out["targets_inside"] = False
+        return out
+    same = lambda j: abs(slopes[j]) > STEEP_SLOPE and np.sign(slopes[j]) == np.sign(slopes[i])
+    lo, hi = i, i
+    while lo > 0 and same(lo - 1):
+        lo -= 1
+    while hi < len(slopes) - 1 and same(hi + 1):
+        hi += 1
+    ends = g.iloc[[lo, hi + 1]]
+    f_lo, f_hi = float(ends.min()), float(ends.max())
+    out["steep_gamma"] = (float(ends.index[0]), float(ends.index[1]))
+    out["steep_force_N"] = (f_lo, f_hi)
+    out["targets_inside"] = bool(all(f_lo <= t <= f_hi for t in targets_N))
+    return out
 
 
-def _measures(sub, col, dt_main):
+def _measures(sub, col, dt_main, targets_N):
     """The table's measures of one force column of one configuration."""
     med, worst, lower, dt_lo, dt_hi = _dt_change(sub, col)
-    slope = _steepest_slope(sub, col, dt_main)
-    window = sub[sub["surface_energy_J_m2"].between(*MICRONEWTON_RANGE_J_M2)
-                 & (sub["dt_fraction"] == dt_main)][col].dropna()
+    at_main = sub[sub["dt_fraction"] == dt_main]
+    series = at_main[at_main["surface_energy_J_m2"].between(*STEEP_RANGE_J_M2)].groupby("surface_energy_J_m2")[col]
+    steep = steep_change(series.mean(), force_floor(targets_N), targets_N)
+    window = at_main[at_main["surface_energy_J_m2"].between(*FORCE_RANGE_J_M2)][col].dropna()
     return {"dt_small": dt_lo, "dt_large": dt_hi, "dt_change_median": med, "dt_change_max": worst,
-            "lower_at_small_dt": lower, "steepest_slope": slope,
-            "steep_near_200": None if slope is None else slope > STEEP_SLOPE,
+            "lower_at_small_dt": lower, "steepest_slope": steep["steepest_slope"],
+            "steep_near_200": steep["steep"], "steep_gamma": steep["steep_gamma"],
+            "steep_force_N": steep["steep_force_N"], "targets_in_steep_change": steep["targets_inside"],
             "force_min_N": float(window.min()) if len(window) else None,
-            "force_max_N": float(window.max()) if len(window) else None,
-            "micronewton": (bool(window.max() < 1e-4) and bool(window.min() > 1e-7)) if len(window) else None}
+            "force_max_N": float(window.max()) if len(window) else None}
 
 
-def ablation_table(df):
+def ablation_table(df, targets_N):
     """One row per configuration present in the reduced table ``df`` (see the module doc): its
     runs and outcomes, and for each read-out of READOUTS the measures of :func:`_measures` as
-    columns ``<measure>_<read-out>``."""
+    columns ``<measure>_<read-out>``; ``targets_N`` the paper's target forces (F_vdW,1, F_vdW,2)
+    [N], the floor of the steepness test is :func:`force_floor` of them."""
     runs = _runs(df)
     out = []
     for conf in configurations():
@@ -245,7 +285,7 @@ def ablation_table(df):
         row = {"configuration": conf, "runs": int(len(sub)), "dt_main": dt_main,
                "outcomes": ", ".join("%s %d" % kv for kv in sorted(sub["outcome"].value_counts().items()))}
         for name, _, _ in READOUTS:
-            for key, value in _measures(sub, "force_" + name, dt_main).items():
+            for key, value in _measures(sub, "force_" + name, dt_main, targets_N).items():
                 row["%s_%s" % (key, name)] = value
         out.append(row)
     return pd.DataFrame(out)

@@ -1,6 +1,7 @@
 """The report's ablation section: the measured verdict per factor of the paper's set-up
 (analysis.findings.ablation), the tables and the sentences they support."""
 from analysis.findings import ablation
+from analysis.physics import references
 from analysis.report.format import markdown_table, number, percent
 
 #: A force that changes by more than this between the smallest and the largest time step
@@ -12,31 +13,46 @@ def _missing(v):
     return v is None or (isinstance(v, float) and v != v)
 
 
+def _true(v):
+    """A table cell that holds a yes (a pandas column of booleans holds numpy booleans: not ``is True``)."""
+    return not _missing(v) and bool(v)
+
+
 def _yes_no(v):
     return "–" if _missing(v) else ("yes" if v else "no")
+
+
+def _pair(v, digits=3):
+    return "–" if v is None or _missing(v) else "%s – %s" % (number(v[0], digits), number(v[1], digits))
 
 
 def _cells(r, name):
     change = r["dt_change_max_" + name]
     lower = r["lower_at_small_dt_" + name]
+    steep = ("%s (%s)" % (number(r["steepest_slope_" + name], 3), _yes_no(r["steep_near_200_" + name])))
+    if _true(r["steep_near_200_" + name]):
+        steep += ", γ %s: F %s N" % (_pair(r["steep_gamma_" + name], 4), _pair(r["steep_force_N_" + name]))
     rng = ("–" if _missing(r["force_min_N_" + name])
            else "%s – %s" % (number(r["force_min_N_" + name], 3), number(r["force_max_N_" + name], 3)))
     return ["%s%s" % (percent(change, 3), "" if _missing(change) or not change
                       else " (lower at small dt: %d)" % lower),
-            "%s (%s)" % (number(r["steepest_slope_" + name], 3), _yes_no(r["steep_near_200_" + name])),
-            rng, _yes_no(r["micronewton_" + name])]
+            steep, _yes_no(r["targets_in_steep_change_" + name]), rng]
+
+
+#: The paper's observations the table is read for: (what it says, test on a row and a read-out).
+OBSERVATIONS = (
+    ("the force changes by more than %s between the smallest and the largest time step" % percent(DT_DEPENDENT),
+     lambda r, n: not _missing(r["dt_change_max_" + n]) and r["dt_change_max_" + n] > DT_DEPENDENT),
+    ("a steep change near 200 J/m² (|d ln F / d ln γ| > %g between neighbouring surface energies of 100–300 J/m²)"
+     % ablation.STEEP_SLOPE, lambda r, n: _true(r["steep_near_200_" + n])),
+    ("the target forces F_vdW,1 and F_vdW,2 lie inside that steep change",
+     lambda r, n: _true(r["targets_in_steep_change_" + n])),
+)
 
 
 def _observed(r, name):
     """The paper's three observations at once, for one read-out of one configuration."""
-    change = r["dt_change_max_" + name]
-    return bool(not _missing(change) and change > DT_DEPENDENT
-                and r["steep_near_200_" + name] is True and r["micronewton_" + name] is True)
-
-
-def _dt_dependent(table, name):
-    return [r["configuration"] for _, r in table.iterrows()
-            if not _missing(r["dt_change_max_" + name]) and r["dt_change_max_" + name] > DT_DEPENDENT]
+    return all(bool(test(r, name)) for _, test in OBSERVATIONS)
 
 
 def _findings(table):
@@ -46,14 +62,13 @@ def _findings(table):
         out.append("Configurations that show all three of the paper's observations at once: %s (table above)."
                    % ", ".join(hits))
     else:
-        out.append("**No configuration shows the paper's three observations at once** (a force changing by more "
-                   "than %s between the smallest and the largest time step, a steep change near 200 J/m², forces "
-                   "of order µN at 100–500 J/m²), with either read-out: the paper's Figs 2–3 are not reproduced "
-                   "by any of these set-ups (measured: every row of the table above)." % percent(DT_DEPENDENT))
+        out.append("**No configuration shows the paper's three observations at once** (%s), with either "
+                   "read-out: the paper's Figs 2–3 are not reproduced by any of these set-ups (measured: every "
+                   "row of the table above)." % "; ".join(what for what, _ in OBSERVATIONS))
     for name, _, what in ablation.READOUTS:
-        dep = _dt_dependent(table, name)
-        out.append("With %s, the force changes by more than %s between the smallest and the largest time step "
-                   "only in: %s (table above)." % (what, percent(DT_DEPENDENT), ", ".join(dep) if dep else "none"))
+        for observation, test in OBSERVATIONS:
+            shown = [r["configuration"] for _, r in table.iterrows() if test(r, name)]
+            out.append("With %s, %s in: %s (table above)." % (what, observation, ", ".join(shown) if shown else "none"))
     return out
 
 
@@ -91,16 +106,20 @@ def _linear_lines(df):
                 "largest saved sample [N]"], rows), ""]
 
 
-def section(df, command=None):
-    """Markdown lines of the ablation section, or [] when the table holds no EDEM-faithful run."""
-    table = ablation.ablation_table(df)
+def section(df, p, command=None):
+    """Markdown lines of the ablation section, or [] when the table holds no EDEM-faithful run; ``p``
+    the parameters the target forces come from (analysis.physics.references.target_forces)."""
+    t = references.target_forces(p)
+    targets_N = (t["F_vdW1_N"], t["F_vdW2_N"])
+    table = ablation.ablation_table(df, targets_N)
     if table.empty or ablation.FULL not in set(table["configuration"]):
         return []
     header = ["configuration", "runs", "outcomes"]
     for _, _, what in ablation.READOUTS:
         header += ["%s: F change dt %s → %s" % (what, percent(ablation.PAPER_DT_FRACTIONS[0]),
                                                  percent(ablation.PAPER_DT_FRACTIONS[1])),
-                   "steepest slope (steep?)", "F at 100–500 J/m² [N]", "µN?"]
+                   "steepest slope (steep?; its γ [J/m²] and F)", "F_vdW,1 and F_vdW,2 inside the steep change?",
+                   "F at 100–500 J/m² [N]"]
     rows = [[r["configuration"], r["runs"], r["outcomes"]] + _cells(r, "readout") + _cells(r, "largest")
             for _, r in table.iterrows()]
     lines = ["## What makes the paper's force depend on the time step: the ablation", "",
@@ -112,10 +131,15 @@ def section(df, command=None):
              "and the largest time step (relative to the larger force; in brackets, for how many surface "
              "energies the force is lower at the smaller step, as the paper reports), the steepest "
              "d ln F / d ln γ between neighbouring surface energies of 100–300 J/m² at %s of the Rayleigh step "
-             "(the JKR pull-off has 1; above %g counts as steep), and the range of the forces at 100–500 J/m² "
-             "there (\"µN\": all within 0.1–100 µN). Unstable runs report no force."
+             "(the JKR pull-off has 1; a magnitude above %g counts as steep; a force of 0 is taken at the floor "
+             "%s N = %g × the smaller target force on the log scale, so a jump from 0 to F is the steepest change "
+             "there is), the surface energies and forces of the steep change (the neighbouring steps steeper than "
+             "%g, in one direction, around the steepest), whether both target forces, F_vdW,1 = %s N and "
+             "F_vdW,2 = %s N, lie inside it (the paper: the targets lie in the steep change), and the range of the "
+             "forces at 100–500 J/m² at that step. Unstable runs report no force."
              % (", ".join(f[0] for f in ablation.FACTORS), percent(ablation.PAPER_MAIN_DT_FRACTION),
-                ablation.STEEP_SLOPE), "",
+                ablation.STEEP_SLOPE, number(ablation.force_floor(targets_N), 3), ablation.FORCE_FLOOR_FRACTION,
+                ablation.STEEP_SLOPE, number(targets_N[0], 4), number(targets_N[1], 4)), "",
              markdown_table(header, rows), ""]
     lines += [s + "\n" for s in _findings(table)]
     lines += _travel_lines(df)

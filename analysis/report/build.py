@@ -118,7 +118,7 @@ def _material_sections(df, p, E, Rs, table, summary, seed, params, paper, comman
     another, the seed protocol's findings alone (when it was run), in its own words."""
     if paper:
         return (differences.section(df, p, E, Rs, table, summary, seed, params["jkr.surface_energy_J_m2"])
-                + ablation_section.section(df, command))
+                + ablation_section.section(df, p, command))
     if not seed.get("runs"):
         return []
     return ["## The `seed` protocol", ""] + seed_section.seed_protocol(seed, material.particle_phrase(p))
