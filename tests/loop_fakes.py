@@ -67,3 +67,21 @@ class StuckContact:
 
     def force(self, delta_m):
         return self.force_N
+
+
+class LoggingStepper(RigidStepper):
+    """RigidStepper whose log rows carry every log column (analysis.records.schema.LOG_COLUMNS), so
+    that the summary's read-out and settle check can read them: the total force is the contact's,
+    the upper sphere's velocity the plate's plus ``extra_velocity`` [m/s] (a script may set it:
+    a pair that still moves), the lower sphere's ``lower_velocity`` [m/s]."""
+
+    extra_velocity = 0.0
+    lower_velocity = 0.0
+
+    def advance(self, v, want_row):
+        d, F = RigidStepper.advance(self, v, want_row)
+        if want_row:
+            plate_z, su_z = self.row_state[0], self.row_state[2]
+            self.row_state = (plate_z, v, su_z, self.sl.pos[2], v + self.extra_velocity, self.lower_velocity, d,
+                              0.0, 0.0, F, F, F, 0.0, 0.0, int(self.ss_on), math.nan, 1, 1)
+        return d, F

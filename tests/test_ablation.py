@@ -226,3 +226,19 @@ def test_the_report_states_the_floor_and_the_target_criterion():
            "change in: EDEM-faithful" in text, "the EDEM-faithful read-out shows the targets inside its steep change"
     assert "With the largest saved sample, the target forces F_vdW,1 and F_vdW,2 lie inside that steep change " \
            "in: none" in text, "the largest saved sample (slope 1) shows no steep change"
+
+
+def test_an_unsettled_read_out_is_not_counted_as_a_force():
+    # four gammas, the read-out jumps 0 -> 1e-5 N at 150 -> 200 J/m2; the 200 J/m2 run at 2 % is
+    # unsettled: without it the series is 0, 0, 1e-5 (at 300): still steep, 150 -> 300 J/m2
+    rows = [row(FULL_PARAMS, g, 0.02, readout_force_N=(0.0 if g < 200 else 1e-5), readout_settled=True,
+                sampled_peak_tensile_force_N=1e-4 * g) for g in (100.0, 150.0, 200.0, 300.0)]
+    rows[2]["readout_settled"] = False
+    assert ablation.readout_unsettled(rows[2]) and not ablation.readout_unsettled(rows[1])
+    assert math.isnan(ablation.reported_force(rows[2])), "an unsettled read-out reports no force (NaN expected)"
+    assert not ablation.readout_unsettled(row(FULL_PARAMS)), "a record without the flag is not unsettled"
+    t = ablation.ablation_table(pd.DataFrame(rows), TARGETS_N).set_index("configuration").loc[ablation.FULL]
+    assert t["unsettled_readouts"] == 1 and "read-out unsettled 1" in t["outcomes"], t["outcomes"]
+    assert t["steep_gamma_readout"] == (150.0, 300.0), \
+        "the steep change without the unsettled 200 J/m2 run: 150 -> 300 J/m2 expected, got %s" % (t["steep_gamma_readout"],)
+    assert t["steepest_slope_largest"] == pytest.approx(1.0, rel=1e-12), "the largest saved sample keeps all four"

@@ -10,9 +10,9 @@ import pytest
 
 from analysis.config import params
 from analysis.records import schema
-from analysis.simulation import context, loop
+from analysis.simulation import context, loop, summary
 from analysis.simulation.tracker import ENERGY_OR_FORCE, OVERLAP_OUT_OF_RANGE, Guard, Tracker
-from loop_fakes import RigidStepper, StuckContact
+from loop_fakes import LoggingStepper, RigidStepper, StuckContact
 
 
 def _ctx(**overrides):
@@ -189,3 +189,80 @@ def test_guard(d, F, d_top, ke, expected):
     st.d_top, st.ke = d_top, ke
     got = Guard(-1.0, 0.5, 10.0).check(d, F, st)
     assert got == expected, "gap limit -1, overlap limit 0.5, energy limit 10 J: expected %r, got %r" % (expected, got)
+
+
+# --- the settle check of the constant schedule's read-out (analysis.simulation.summary.settle_check)
+def _hold_row(F_N, vu=0.0, vl=0.0):
+    """A log row of the final hold with total force ``F_N`` and sphere velocities [m/s]."""
+    r = [0.0] * len(schema.LOG_COLUMNS)
+    r[schema.LOG_INDEX["phase"]] = schema.FINAL_HOLD
+    r[schema.LOG_INDEX["normal_force_N"]] = F_N
+    r[schema.LOG_INDEX["upper_velocity_m_s"]], r[schema.LOG_INDEX["lower_velocity_m_s"]] = vu, vl
+    return tuple(r)
+
+
+def test_settle_check_reads_the_last_samples_against_its_thresholds():
+    ctx = _constant(**{"simulation.plate_travel_m": 1e-6})
+    V = ctx.params["simulation.plate_speed_m_s"]
+    # defaults: the last 5 rows, force change <= 1e-2, kinetic energy <= 1e-4 x 1/2 m V^2
+    early = [_hold_row(-5e-7)]   # an earlier row outside the window does not count
+    c = summary.settle_check(ctx, early + [_hold_row(-1e-7)] * 5)
+    assert c["readout_settled"] and c["readout_force_change"] == 0.0 and c["readout_settle_samples"] == 5, \
+        "five equal forces at rest (the window's rows): settled, change 0, expected; got %s" % c
+    c = summary.settle_check(ctx, [_hold_row(-1e-7)] * 4 + [_hold_row(-1.02e-7)])
+    assert c["readout_force_change"] == pytest.approx(0.02e-7 / 1.02e-7, rel=1e-12) and not c["readout_settled"], \
+        "change (1.02 - 1) / 1.02 = 0.0196 > 1e-2: unsettled expected; got %s" % c
+    c = summary.settle_check(ctx, [_hold_row(-1e-7)] * 4 + [_hold_row(-1.005e-7)])
+    assert c["readout_settled"], "change 0.005 / 1.005 = 0.005 <= 1e-2: settled expected; got %s" % c
+    c = summary.settle_check(ctx, [_hold_row(-1e-7, vu=0.02 * V)] + [_hold_row(-1e-7)] * 4)
+    assert c["readout_kinetic_energy_ratio"] == pytest.approx(4e-4, rel=1e-12) and not c["readout_settled"], \
+        "an upper sphere at 2 %% of V: kinetic energy ratio 0.02^2 = 4e-4 > 1e-4, unsettled expected; got %s" % c
+    c = summary.settle_check(ctx, [_hold_row(-1e-7, vl=0.005 * V)] * 5)
+    assert c["readout_kinetic_energy_ratio"] == pytest.approx(2.5e-5, rel=1e-12) and c["readout_settled"], \
+        "a lower sphere at 0.5 %% of V: ratio 2.5e-5 <= 1e-4, settled expected; got %s" % c
+    weight = ctx.bodies.mass_kg * ctx.params["simulation.gravity_m_s2"]
+    c = summary.settle_check(ctx, [_hold_row(0.0)] * 4 + [_hold_row(-1e-10)])
+    assert c["readout_force_change"] == pytest.approx(1e-10 / weight, rel=1e-12) and c["readout_settled"], \
+        "forces near 0: the change relative to one weight %.4g N, 1e-10 / weight = %.3g, settled" % (
+            weight, 1e-10 / weight)
+    c = summary.settle_check(ctx, [_hold_row(-1e-7)])
+    assert c["readout_settled"] is False and c["readout_settle_samples"] == 1, \
+        "one saved row cannot show a constant force: unsettled expected; got %s" % c
+
+
+def _constant_logged(**overrides):
+    # saved rows every 1e-7 s: about ten in the 1e-6 s final hold
+    o = {"simulation.plate_travel_m": 1e-6, "simulation.output_interval_s": 1e-7}
+    o.update(overrides)
+    return _constant(**o)
+
+
+def test_a_pair_at_rest_in_the_hold_gives_a_settled_read_out():
+    ctx = _constant_logged()
+    r = loop.run_loop(ctx, LoggingStepper(ctx, contact=StuckContact(-1e-7)))
+    out = summary.readout(ctx, r, unstable=False)
+    assert r.outcome == schema.HELD and out["readout_force_N"] == pytest.approx(1e-7, rel=1e-15), \
+        "held, read-out 1e-7 N expected; got %s, %s" % (r.outcome, out["readout_force_N"])
+    assert out["readout_settled"] is True and out["readout_force_change"] == 0.0 \
+        and out["readout_kinetic_energy_J"] == 0.0 and out["readout_settle_samples"] == 5, \
+        "a constant force at rest: settled over the last 5 rows, change 0, kinetic energy 0 expected; got %s" % out
+
+
+def test_a_pair_still_moving_in_the_hold_is_unsettled():
+    ctx = _constant_logged()
+    V = ctx.params["simulation.plate_speed_m_s"]
+    hold = ctx.schedule.hold_steps
+
+    def keep_moving(st, step):
+        st.extra_velocity = 0.05 * V      # the upper sphere still moves at 5 % of V
+    r = loop.run_loop(ctx, LoggingStepper(ctx, script=keep_moving, contact=StuckContact(-1e-7)))
+    out = summary.readout(ctx, r, unstable=False)
+    assert out["readout_kinetic_energy_ratio"] == pytest.approx(0.05 ** 2, rel=1e-12) and not out["readout_settled"], \
+        "a sphere at 5 %% of V in the hold: kinetic energy ratio 2.5e-3 > 1e-4, unsettled expected; got %s" % out
+
+    def oscillate(st, step):     # a force that swings by +-50 % over ~3 saved rows
+        st.force = lambda d, s=step: -1e-7 * (1.0 + 0.5 * math.sin(2.0 * math.pi * s * st.dt / 3.3e-7))
+    r = loop.run_loop(ctx, LoggingStepper(ctx, script=oscillate, contact=StuckContact(-1e-7)))
+    out = summary.readout(ctx, r, unstable=False)
+    assert hold > 0 and out["readout_force_change"] > 0.5 and not out["readout_settled"], \
+        "a force swinging by +-50 %% in the hold: change > 0.5 (about 2/3 over a period), unsettled; got %s" % out

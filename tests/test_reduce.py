@@ -347,3 +347,22 @@ def test_params_from_table_uses_the_runs_values(flawed):
     assert p["particle.radius_m"] == 50e-6 and p["material.porosity"] == BASE_PARAMS["material.porosity"]
     w = targets.particle_weight(p["particle.radius_m"], p["particle.density_kg_m3"], p["simulation.gravity_m_s2"])
     assert w == pytest.approx(1.28e-8, rel=1e-2), "weight of a 100 um glass bead ~1.28e-8 N, got %g" % w
+
+
+def test_an_unsettled_read_out_is_flagged_and_no_force():
+    """A summary whose settle check failed (readout_settled false) keeps its read-out only as
+    unsettled_readout_force_N: readout_force_N is null in the reduced row, the detail says why,
+    and the status stays ok (the run's per-step peak holds)."""
+    base = {"law": "jkr", "outcome": "held", "stable": True, "readout_force_N": 2e-6,
+            "readout_settle_samples": 5, "readout_force_change": 0.3, "readout_kinetic_energy_ratio": 1e-6}
+    moving = reduce.reduce_summary("/r/moving.json", dict(base, readout_settled=False), "/r")
+    assert moving["readout_force_N"] is None and moving["unsettled_readout_force_N"] == 2e-6, \
+        "unsettled: readout_force_N null, 2e-6 N kept as unsettled_readout_force_N expected; got %r, %r" % (
+            moving["readout_force_N"], moving.get("unsettled_readout_force_N"))
+    assert "read-out unsettled (force change 0.3" in moving["status_detail"], moving["status_detail"]
+    at_rest = reduce.reduce_summary("/r/at_rest.json", dict(base, readout_settled=True), "/r")
+    assert moving["status"] == at_rest["status"], \
+        "the unsettled read-out adds no status flag: %r expected, got %r" % (at_rest["status"], moving["status"])
+    assert at_rest["readout_force_N"] == 2e-6 and "unsettled_readout_force_N" not in at_rest, \
+        "settled: the read-out 2e-6 N kept expected; got %r" % at_rest["readout_force_N"]
+    assert "read-out unsettled" not in at_rest["status_detail"]

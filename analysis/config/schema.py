@@ -35,6 +35,10 @@ def _at_least_one(v):
     return None if v >= 1 else "must be >= 1"
 
 
+def _at_least_two(v):
+    return None if v >= 2 else "must be >= 2"
+
+
 def _restitution(v):
     return None if 0.0 < v <= 1.0 else "must lie in (0, 1]"
 
@@ -161,6 +165,19 @@ SCHEMA = {
     "simulation.final_hold_s": Spec(float, "s", _non_negative, 5e-5,
                                     "constant schedule only: hold at the final height, the window of the "
                                     "read-out readout_force_N (5e-5 s: several periods of a hanging sphere)"),
+    # the settle check of the read-out (analysis.simulation.summary.settle_check, docs/physics.md#settle-check)
+    "simulation.settle_samples": Spec(int, "-", _at_least_two, 5,
+                                      "constant schedule: the last saved rows of the final hold the settle check "
+                                      "reads (fewer in the hold: all of them; fewer than 2: unsettled)"),
+    "simulation.settle_force_change": Spec(float, "-", _non_negative, 1e-2,
+                                           "constant schedule: the read-out is unsettled when (max - min) of the "
+                                           "total sphere-sphere force over those rows exceeds this x max(|F| there, "
+                                           "one sphere's weight)"),
+    "simulation.settle_kinetic_energy_ratio": Spec(float, "-", _non_negative, 1e-4,
+                                                   "constant schedule: the read-out is unsettled when the spheres' "
+                                                   "kinetic energy 1/2 m (v_u^2 + v_l^2) in one of those rows "
+                                                   "exceeds this x 1/2 m V^2 (V the plate speed; 1e-4: a speed of "
+                                                   "1 % of V)"),
     "simulation.output_interval_s": Spec(float, "s", _positive, None,
                                          "EDEM-like output: the log keeps the first step at or after each "
                                          "multiple of this simulated time (null: every log_stride-th step)", True),

@@ -133,11 +133,20 @@ def largest_saved_force(row):
     return f if not math.isnan(f) else _num(row, "peak_tensile_force_N")
 
 
+def readout_unsettled(row):
+    """Whether the run's read-out failed the settle check (``readout_settled`` false: the pair still
+    moved at the end of the final hold); a missing flag (records from before the check) is not."""
+    v = row.get("readout_settled")
+    return v is not None and not (isinstance(v, float) and math.isnan(v)) and str(v).strip().lower() in (
+        "false", "0", "0.0")
+
+
 def reported_force(row):
     """The force a run reports by its own read-out [N] (NaN where it has none): the paper's
-    read-out at the final height for the constant plate speed, else the largest saved sample."""
+    read-out at the final height for the constant plate speed, else the largest saved sample.  An
+    unsettled read-out (:func:`readout_unsettled`) is no constant force: NaN, not counted."""
     if _value(row, "simulation.speed_schedule") == "constant":
-        return _num(row, "readout_force_N")
+        return math.nan if readout_unsettled(row) else _num(row, "readout_force_N")
     return largest_saved_force(row)
 
 
@@ -164,8 +173,9 @@ def _common_setup(df):
 
 def _runs(df):
     """The rows of ``df`` that belong to a configuration, with columns configuration,
-    surface_energy_J_m2, dt_fraction, outcome, run_id and force_readout / force_largest [N] (NaN
-    for unstable runs: no force is reported for them)."""
+    surface_energy_J_m2, dt_fraction, outcome, run_id, unsettled (the read-out failed the settle
+    check) and force_readout / force_largest [N] (NaN for unstable runs: no force is reported for
+    them; force_readout NaN for an unsettled read-out)."""
     rows = []
     jkr = df[df["law"] == "jkr"] if len(df) else df
     for _, r in jkr[_common_setup(jkr)].iterrows():
@@ -174,12 +184,13 @@ def _runs(df):
             continue
         unstable = r.get("outcome") == "unstable"
         item = {"configuration": conf, "surface_energy_J_m2": float(r["parameter"]),
-                "dt_fraction": float(r["dt_fraction"]), "outcome": r.get("outcome"), "run_id": r.get("run_id")}
+                "dt_fraction": float(r["dt_fraction"]), "outcome": r.get("outcome"), "run_id": r.get("run_id"),
+                "unsettled": not unstable and readout_unsettled(r)}
         for name, func, _ in READOUTS:
             item["force_" + name] = math.nan if unstable else func(r)
         rows.append(item)
-    return pd.DataFrame(rows, columns=["configuration", "surface_energy_J_m2", "dt_fraction", "outcome", "run_id"]
-                        + ["force_" + name for name, _, _ in READOUTS])
+    return pd.DataFrame(rows, columns=["configuration", "surface_energy_J_m2", "dt_fraction", "outcome", "run_id",
+                                       "unsettled"] + ["force_" + name for name, _, _ in READOUTS])
 
 
 def relative_change(f_small, f_large):
@@ -282,8 +293,10 @@ def ablation_table(df, targets_N):
             continue
         dts = sub["dt_fraction"].unique()
         dt_main = min(dts, key=lambda d: abs(math.log(d / PAPER_MAIN_DT_FRACTION)))
-        row = {"configuration": conf, "runs": int(len(sub)), "dt_main": dt_main,
-               "outcomes": ", ".join("%s %d" % kv for kv in sorted(sub["outcome"].value_counts().items()))}
+        unsettled = int(sub["unsettled"].sum())
+        row = {"configuration": conf, "runs": int(len(sub)), "dt_main": dt_main, "unsettled_readouts": unsettled,
+               "outcomes": ", ".join("%s %d" % kv for kv in sorted(sub["outcome"].value_counts().items()))
+               + ("; read-out unsettled %d" % unsettled if unsettled else "")}
         for name, _, _ in READOUTS:
             for key, value in _measures(sub, "force_" + name, dt_main, targets_N).items():
                 row["%s_%s" % (key, name)] = value

@@ -320,7 +320,22 @@ def reduce_summary(path, data, runs_dir, error=None):
             row[key] = value
     for key, value in pdict.items():
         row[PARAM_PREFIX + key] = value
+    _flag_unsettled(row, data)
     return row
+
+
+def _flag_unsettled(row, data):
+    """An unsettled read-out (the summary's ``readout_settled`` false: the pair still moved at the
+    end of the final hold) is no constant force: ``readout_force_N`` is nulled, its value kept as
+    ``unsettled_readout_force_N``, and status_detail says so (the status stays ok: the per-step
+    measurements of the run hold)."""
+    if data.get("readout_settled") is not False:
+        return
+    row["unsettled_readout_force_N"], row["readout_force_N"] = row.get("readout_force_N"), None
+    note = ("read-out unsettled (force change %s, kinetic energy ratio %s over the last %s saved rows): no "
+            "constant force" % (data.get("readout_force_change"), data.get("readout_kinetic_energy_ratio"),
+                               data.get("readout_settle_samples")))
+    row["status_detail"] = "; ".join(x for x in (row.get("status_detail"), note) if x)
 
 
 _NOT_COPIED = {"params", "log", "run_id"}

@@ -35,6 +35,14 @@ SUMMARY_FIELD_DOC = {
     "readout_samples": "-; constant schedule: saved rows in the final hold",
     "readout_window_start_s": "s; constant schedule: start of the final hold",
     "readout_window_s": "s; constant schedule: length of the final hold",
+    "readout_settled": ("bool; constant schedule: the pair was at rest at the end of the final hold (settle check: "
+                        "force change and kinetic energy over its last saved rows within simulation.settle_*); false: "
+                        "the read-out is not a constant force (null: not the constant schedule, or unstable)"),
+    "readout_settle_samples": "-; constant schedule: saved rows the settle check read (the hold's last ones)",
+    "readout_force_change": ("-; constant schedule: (max - min) of the total sphere-sphere force over those rows / "
+                             "max(|F| there, one sphere's weight)"),
+    "readout_kinetic_energy_J": "J; constant schedule: largest 1/2 m (v_u^2 + v_l^2) of the spheres over those rows",
+    "readout_kinetic_energy_ratio": "-; constant schedule: readout_kinetic_energy_J / (1/2 m V^2), V the plate speed",
     "peak_total_tensile_force_N": "N; largest tensile total force, damping included (= peak without damping)",
     "reference_note": "text; how the reference force is defined for this law",
     "max_overlap_m": "m; largest sphere-sphere overlap reached",

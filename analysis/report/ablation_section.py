@@ -136,7 +136,10 @@ def section(df, p, command=None):
              "there is), the surface energies and forces of the steep change (the neighbouring steps steeper than "
              "%g, in one direction, around the steepest), whether both target forces, F_vdW,1 = %s N and "
              "F_vdW,2 = %s N, lie inside it (the paper: the targets lie in the steep change), and the range of the "
-             "forces at 100–500 J/m² at that step. Unstable runs report no force."
+             "forces at 100–500 J/m² at that step. Unstable runs report no force; a read-out that fails the settle "
+             "check (the pair still moving at the end of the final hold, docs/physics.md#settle-check) is no "
+             "constant force: it is left out of the read-out's measures and counted in the outcomes as "
+             "\"read-out unsettled\"."
              % (", ".join(f[0] for f in ablation.FACTORS), percent(ablation.PAPER_MAIN_DT_FRACTION),
                 ablation.STEEP_SLOPE, number(ablation.force_floor(targets_N), 3), ablation.FORCE_FLOOR_FRACTION,
                 ablation.STEEP_SLOPE, number(targets_N[0], 4), number(targets_N[1], 4)), "",

@@ -13,7 +13,10 @@ def _fmt(v):
 
 #: Parameters added after run ids were first stored, with the value that means "as before": a
 #: parameter at that value is left out of the hash, so the runs of earlier studies keep their ids.
-HASH_NEUTRAL = {"simulation.socket_shape": "pyramid", "simulation.hole_radius_m": None, "simulation.plate_thickness_m": None}
+HASH_NEUTRAL = {"simulation.socket_shape": "pyramid", "simulation.hole_radius_m": None, "simulation.plate_thickness_m": None,
+                # the settle check changes no step of a run, only its read-out's flag
+                "simulation.settle_samples": 5, "simulation.settle_force_change": 1e-2,
+                "simulation.settle_kinetic_energy_ratio": 1e-4}
 
 
 def params_hash(p):

@@ -78,6 +78,42 @@ class RunResult:
 
 
 _PHASE, _TOTAL = LOG_INDEX["phase"], LOG_INDEX["normal_force_N"]
+_VU, _VL = LOG_INDEX["upper_velocity_m_s"], LOG_INDEX["lower_velocity_m_s"]
+
+#: The settle check's fields, None where it does not apply (not the constant schedule, unstable).
+SETTLE_FIELDS = ("readout_settled", "readout_settle_samples", "readout_force_change", "readout_kinetic_energy_J",
+                 "readout_kinetic_energy_ratio")
+
+
+def settle_check(ctx, hold_rows):
+    """Whether the pair is at rest at the end of the final hold (docs/physics.md#settle-check), from
+    the last ``simulation.settle_samples`` saved rows of the hold, ``hold_rows`` (log rows):
+
+    - the force change: (max - min) of the total sphere-sphere force over them, relative to the
+      larger of its largest magnitude there and one sphere's weight (0 when both are 0), at most
+      ``simulation.settle_force_change``;
+    - the kinetic energy: the largest 1/2 m (v_u^2 + v_l^2) over them (a held sphere has v = 0:
+      the plate is at rest in the hold), at most ``simulation.settle_kinetic_energy_ratio`` x
+      1/2 m V^2, V the plate speed.
+
+    Returns the SETTLE_FIELDS; fewer than two rows cannot show a constant force: unsettled."""
+    p = ctx.params
+    window = hold_rows[-p["simulation.settle_samples"]:]
+    out = dict.fromkeys(SETTLE_FIELDS)
+    out.update(readout_settled=False, readout_settle_samples=len(window))
+    if len(window) < 2:
+        return out
+    forces = [r[_TOTAL] for r in window]
+    m = ctx.bodies.mass_kg
+    scale = max(max(abs(f) for f in forces), m * p["simulation.gravity_m_s2"])
+    change = 0.0 if scale == 0.0 else (max(forces) - min(forces)) / scale
+    ke = max(0.5 * m * (r[_VU] * r[_VU] + r[_VL] * r[_VL]) for r in window)
+    V = ctx.schedule.v_fast
+    ratio = ke / (0.5 * m * V * V) if V > 0.0 else (0.0 if ke == 0.0 else math.inf)
+    out.update(readout_force_change=change, readout_kinetic_energy_J=ke, readout_kinetic_energy_ratio=ratio,
+               readout_settled=bool(change <= p["simulation.settle_force_change"]
+                                    and ratio <= p["simulation.settle_kinetic_energy_ratio"]))
+    return out
 
 
 def readout(ctx, result, unstable):
@@ -90,21 +126,28 @@ def readout(ctx, result, unstable):
       contact force ... once the upper plane has reached a certain distance", the largest over
       the rows of the final hold (the plate at its final height), beside ``readout_samples`` (how
       many rows), ``readout_window_start_s`` and ``readout_window_s`` (the hold's start and
-      length).  Null without a sample in the window; every force is null for an unstable run."""
+      length).  Null without a sample in the window; every force is null for an unstable run.
+    - the settle check of the read-out (:func:`settle_check`, SETTLE_FIELDS): ``readout_settled``
+      false when the pair still moves at the end of the hold; the read-out is then no constant
+      force (analysis.records.reduce nulls it in the reduced table)."""
     rows = result.rows
     out = {"sampled_peak_tensile_force_N": None if unstable or not rows else
            max(0.0, max(-r[_TOTAL] for r in rows)),
            "readout_force_N": None, "readout_samples": None, "readout_window_start_s": None,
            "readout_window_s": None}
+    out.update(dict.fromkeys(SETTLE_FIELDS))
     sched = ctx.schedule
     if not sched.constant:
         return out
     start = result.phase_start_steps.get(PHASE_NAMES[FINAL_HOLD])
-    hold = [-r[_TOTAL] for r in rows if r[_PHASE] == FINAL_HOLD]
+    hold_rows = [r for r in rows if r[_PHASE] == FINAL_HOLD]
+    hold = [-r[_TOTAL] for r in hold_rows]
     out.update(readout_samples=len(hold), readout_window_s=sched.hold_steps * ctx.time.dt_s,
                readout_window_start_s=None if start is None else start * ctx.time.dt_s)
     if hold and not unstable:
         out["readout_force_N"] = max(0.0, max(hold))
+    if not unstable:
+        out.update(settle_check(ctx, hold_rows))
     return out
 
 
