@@ -14,9 +14,12 @@ The time-stepping form (:class:`NormalDamping`) folds everything but the overlap
 constant, F_d = c0 delta^(1/4) v_n with c0 = -2 sqrt(5/6) beta sqrt(2 E* sqrt(R*) m*): one
 sqrt(sqrt(delta)) and two multiplications per step.
 
-Note: with this form the coefficient of restitution of a head-on Hertz impact is a constant
-(independent of the impact speed, as Hertz with this damping is self-similar) but it is not the
-input e; tests/test_damping.py measures the relation and docs/physics.md#damping tabulates it.
+With this form the coefficient of restitution of a head-on Hertz impact is the input e at every
+impact speed, as long as the contact ends where the total force returns to zero (as the steppers
+do): the substitution s = delta^(5/4) makes the impact a linear damped oscillator of damping ratio
+-beta (docs/physics.md#damping).  tests/test_damping.py measures it by an independent RK4
+integration: e_out = e_in within 1e-4 for 1e-3-1e-1 m/s.  If instead the tensile damping force
+were cut off, e_out would be larger than e (docs/physics.md#damping gives the closed form).
 """
 import math
 
