@@ -200,7 +200,8 @@ class _OtherPlates:
 
 class UserSeed(_OtherPlates, Stepper):
     """Both spheres free, each seated in the socket of its plate, gravity on; each also against
-    the other plate (:class:`_OtherPlates`)."""
+    the other plate (:class:`_OtherPlates`).  The own-plate geometry is :meth:`own_plates` (the
+    pyramid socket's faces here; hole_steppers.py overrides it for the hole rims)."""
 
     def __init__(self, ctx, sc):
         Stepper.__init__(self, ctx, sc)
@@ -208,6 +209,12 @@ class UserSeed(_OtherPlates, Stepper):
         self.ss, self.top, self.bot = c.sphere, c.top, c.bottom
         self.f, self.ft, self.fb = c.sphere.force, c.top.force, c.bottom.force
         self._init_other_plates(ctx)
+
+    def own_plates(self, zu, zl, zt):
+        """Each sphere against its own plate: (top overlap [m], the vertical component of its
+        contact normal, its number of faces, the same three of the bottom plate)."""
+        return (self.t_Rb - self.t_nz * (zu - zt), self.t_nz, self.t_nf,
+                self.b_Rb - self.b_nz * (zl - self.z_bot), self.b_nz, self.b_nf)
 
     def advance(self, v, want_row):
         self.te.velocity = v   # read by the TranslationEngine during O.step()
@@ -217,12 +224,11 @@ class UserSeed(_OtherPlates, Stepper):
         vu, vl = su.vel[2], sl.vel[2]
         d = self.two_R - (zu - zl)
         F = self.f(d)
-        dt_ = self.t_Rb - self.t_nz * (zu - zt)
-        db_ = self.b_Rb - self.b_nz * (zl - self.z_bot)
+        dt_, t_nz, t_nf, db_, b_nz, b_nf = self.own_plates(zu, zl, zt)
         Ft = self.ft(dt_)
         Fb = self.fb(db_)
-        fu = F + self.t_nf * self.t_nz * Ft
-        fl = -F + self.b_nf * self.b_nz * Fb
+        fu = F + t_nf * t_nz * Ft
+        fl = -F + b_nf * b_nz * Fb
         top_on, bot_on = self.top.in_contact, self.bot.in_contact
         if top_on:
             fu -= self.c * (vu - v)
@@ -235,7 +241,7 @@ class UserSeed(_OtherPlates, Stepper):
         setF = self.forces.setPermF
         setF(self.id_u, (0.0, 0.0, fu))
         setF(self.id_l, (0.0, 0.0, fl))
-        F_top, F_bot = self.t_nf * Ft, self.b_nf * Fb
+        F_top, F_bot = t_nf * Ft, b_nf * Fb
         self.d, self.F = d, F
         self.d_top, self.d_bot, self.F_top, self.F_bot = dt_, db_, F_top, F_bot
         if -F_top > self.top_tension_max:
@@ -342,11 +348,10 @@ class UserSeedDamped(_DampedTotals, UserSeed):
         d = self.two_R - (zu - zl)
         Fe = self.f(d)
         F = Fe + self.fd(d, vl - vu)
-        dt_ = self.t_Rb - self.t_nz * (zu - zt)
-        db_ = self.b_Rb - self.b_nz * (zl - self.z_bot)
-        F_top = self.t_nf * (self.ft(dt_) + self.fdt(dt_, self.t_nz * (v - vu)))
-        F_bot = self.b_nf * (self.fb(db_) + self.fdb(db_, -self.b_nz * vl))   # the bottom plate is fixed
-        fu, fl = F + self.t_nz * F_top, -F + self.b_nz * F_bot
+        dt_, t_nz, t_nf, db_, b_nz, b_nf = self.own_plates(zu, zl, zt)
+        F_top = t_nf * (self.ft(dt_) + self.fdt(dt_, t_nz * (v - vu)))
+        F_bot = b_nf * (self.fb(db_) + self.fdb(db_, -b_nz * vl))   # the bottom plate is fixed
+        fu, fl = F + t_nz * F_top, -F + b_nz * F_bot
         if zl - zt > self.x_lt_lim or self.x_lt.in_contact:
             fl += self._other(self.x_lt_f, self.fdt, zl - zt, vl - v)
         if zu - self.z_bot < self.x_ub_lim or self.x_ub.in_contact:
