@@ -128,20 +128,26 @@ def test_output_interval_spaces_the_rows(batch):
 
 
 @pytest.mark.parametrize("rid", ["interval", "held", "traj_0.05"])
-def test_readout_is_the_largest_saved_tension_of_the_final_hold(batch, rid):
-    """readout_force_N: the largest |tensile normal_force_N| over the saved final-hold rows,
-    recomputed here from the CSV (0 if none is tensile); readout_samples: their number."""
+def test_readout_is_the_last_saved_tension_of_the_final_hold(batch, rid):
+    """readout_force_N: the tensile normal_force_N of the last saved final-hold row (0 if not
+    tensile), readout_hold_peak_force_N the largest over those rows, both recomputed here from
+    the CSV; readout_samples: their number."""
     s = batch[rid]
     log = _log(batch, rid)
     hold = log["phase"] == FINAL_HOLD_PHASE
-    expected = max(0.0, float(np.max(-log["normal_force_N"][hold])))
+    expected = max(0.0, float(-log["normal_force_N"][hold][-1]))
+    expected_peak = max(0.0, float(np.max(-log["normal_force_N"][hold])))
     assert s["readout_samples"] == int(np.sum(hold)), "expected %d read-out samples" % np.sum(hold)
     assert s["readout_force_N"] == pytest.approx(expected, rel=1e-9, abs=1e-30), (
-        "%s: expected readout_force_N = %.10g N (from the CSV), got %r" % (rid, expected, s["readout_force_N"]))
+        "%s: expected readout_force_N = %.10g N (the CSV's last hold row), got %r" % (rid, expected, s["readout_force_N"]))
+    assert s["readout_hold_peak_force_N"] == pytest.approx(expected_peak, rel=1e-9, abs=1e-30), (
+        "%s: expected readout_hold_peak_force_N = %.10g N (from the CSV), got %r"
+        % (rid, expected_peak, s["readout_hold_peak_force_N"]))
     assert s["readout_window_s"] == pytest.approx(math.ceil(HOLD / s["dt_s"] - 1e-9) * s["dt_s"], rel=1e-12)
     assert s["sampled_peak_tensile_force_N"] == pytest.approx(max(0.0, float(np.max(-log["normal_force_N"]))),
                                                               rel=1e-9, abs=1e-30)
-    assert s["peak_tensile_force_N"] >= s["readout_force_N"], "the per-step peak bounds the read-out"
+    assert s["peak_tensile_force_N"] >= s["readout_hold_peak_force_N"] >= s["readout_force_N"], \
+        "the per-step peak bounds the hold's peak, which bounds the read-out"
 
 
 def test_held_contact_gives_a_tensile_readout(batch):

@@ -77,3 +77,47 @@ def test_hole_scene_seats_a_sphere_on_the_rim(tmp_path, run_pulloff, yade_exe):
     g_t = 9.81 * float(before[-1]["time_s"])
     v_max = max(abs(float(r["lower_velocity_m_s"])) for r in before)
     assert v_max < 1e-6 * g_t, "expected the seated sphere at rest (|v| %.3g m/s, free fall %.3g m/s)" % (v_max, g_t)
+
+
+#: A hold long enough for the pair to settle (docs/physics.md#settle-check; at 5e-5 s every
+#: non-adhesive run of the paper profile is unsettled, at 2e-3 s the probe's runs settle).
+LONG_HOLD = ["--set", "simulation.final_hold_s=2e-3", "--dt-fraction", "0.4"]
+
+
+def _end_state(tmp_path, run_pulloff, gamma, rid):
+    proc = run_pulloff(V1_NON_ADHESIVE + LONG_HOLD + ["--set", "jkr.surface_energy_J_m2=%g" % gamma,
+                                                      "--out", str(tmp_path), "--run-id", rid])
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    s = json.loads((tmp_path / ("%s.json" % rid)).read_text())
+    return s, _rows(tmp_path / ("%s.csv" % rid))[-1]
+
+
+def test_large_surface_energy_jams_the_lower_sphere_against_the_upper_plate(tmp_path, run_pulloff, yade_exe):
+    """300 J/m2: the snap lifts the lower sphere into the upper socket, where the pair holds it.
+    At rest the lower sphere's forces balance: the pair's tension = its weight + the upper socket
+    faces' push, computed here from the final positions (pyramid geometry, Hertz with the plate's
+    E*, R* = R, per face) independently of the stepper."""
+    s, last = _end_state(tmp_path, run_pulloff, 300.0, "jam")
+    assert s["outcome"] == "jammed", "expected outcome jammed, got %s (%s)" % (s["outcome"], s["outcome_reason"])
+    assert s["readout_settled"], "expected a settled read-out after a 2e-3 s hold: %s" % s["readout_force_change"]
+    R, faces = s["params"]["particle.radius_m"], s["params"]["simulation.socket_faces"]
+    dist, nz = pg.SocketFace(R, 45.0).distance(float(last["lower_z_m"]) - float(last["plate_z_m"]))
+    overlap = R - dist
+    assert overlap > 0.0, "expected the lower sphere in contact with the upper socket, overlap %.4g m" % overlap
+    push = faces * 4.0 / 3.0 * s["plate_effective_modulus_Pa"] * math.sqrt(R) * overlap ** 1.5 * abs(nz)
+    expected = push + s["weight_N"]
+    assert s["readout_force_N"] == pytest.approx(expected, rel=1e-3), (
+        "jammed at rest: read-out = weight %.4g N + socket push %.4g N = %.6g N expected, got %.6g N"
+        % (s["weight_N"], push, expected, s["readout_force_N"]))
+
+
+def test_moderate_surface_energy_leaves_the_lower_sphere_hanging(tmp_path, run_pulloff, yade_exe):
+    """150 J/m2: the lower sphere meets the upper plate, falls back off it and hangs from the upper
+    sphere free of both plates: at rest the pair carries exactly its weight m g."""
+    s, _ = _end_state(tmp_path, run_pulloff, 150.0, "hang")
+    assert s["outcome"] == "lifted-off", "expected outcome lifted-off (hanging), got %s (%s)" % (
+        s["outcome"], s["outcome_reason"])
+    assert s["readout_settled"], "expected a settled read-out after a 2e-3 s hold"
+    assert s["readout_force_N"] == pytest.approx(s["weight_N"], rel=1e-3), (
+        "hanging at rest: read-out = one sphere's weight %.6g N expected, got %.6g N"
+        % (s["weight_N"], s["readout_force_N"]))

@@ -47,7 +47,7 @@ Output
     of simulated time) and <out>/<run-id>.json
     (summary, with every resolved parameter), written atomically; one RESULT line on stdout.
 Exit status
-    0 valid run (pulled-off, lifted-off, plate-broke-first, never-contacted, held); 2 bad input ('Error: ...',
+    0 valid run (pulled-off, lifted-off, jammed, plate-broke-first, never-contacted, held); 2 bad input ('Error: ...',
     nothing written); 3 unstable (no force reported); 4 simulation.max_steps reached; 5 error: the run
     raised ('Error: ...' on one line, the record <out>/<run-id>.json with outcome error, the message and
     the traceback's tail; the traceback itself only with COHESIVE_DEM_DEBUG=1); 6 simulation.max_wall_time_s

@@ -180,6 +180,11 @@ class _OtherPlates:
         self.other_plate_overlap_max = -math.inf
         self.other_plate_contact_steps = 0
 
+    @property
+    def lower_against_top_plate(self):
+        """Whether the lower sphere's contact with the top plate is on (after the last step)."""
+        return self.x_lt.in_contact
+
     def _other(self, force, damping, dz, v_rel):
         """Vertical force [N] of the other plate on a sphere ``dz`` above it moving at ``v_rel``
         relative to it (``damping``: EDEM's normal damping object, None: the plate dashpot)."""

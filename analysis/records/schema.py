@@ -14,6 +14,12 @@ headline fields.  SI units; forces positive when repulsive.
 # ---------------------------------------------------------------- outcomes ---------------------
 PULLED_OFF = "pulled-off"
 LIFTED_OFF = "lifted-off"
+#: Seed protocol, non-adhesive sockets, constant schedule (the state at the end of the final
+#: hold): the lower sphere is off its socket, held by the sphere-sphere contact AND pressed by
+#: it against the upper plate (its contact with the other plate is on): the pair is jammed
+#: between the planes, the force set by the geometry (docs/physics.md#other-plate-contacts).
+#: ``lifted-off`` is then the other end state, the lower sphere hanging free of both plates.
+JAMMED = "jammed"
 PLATE_BROKE_FIRST = "plate-broke-first"
 UNSTABLE = "unstable"
 NEVER_CONTACTED = "never-contacted"
@@ -37,7 +43,7 @@ CRASHED = "crashed"
 #: not a failure (the same input gives it again).
 OUTSIDE_VALIDITY = "outside-validity"
 #: Every outcome a run's summary may carry.
-OUTCOMES = (PULLED_OFF, LIFTED_OFF, PLATE_BROKE_FIRST, UNSTABLE, NEVER_CONTACTED, MAX_STEPS, HELD, WALL_TIME,
+OUTCOMES = (PULLED_OFF, LIFTED_OFF, JAMMED, PLATE_BROKE_FIRST, UNSTABLE, NEVER_CONTACTED, MAX_STEPS, HELD, WALL_TIME,
             ERROR, CRASHED, OUTSIDE_VALIDITY)
 #: Outcomes of a run refused before its first step, whose log legitimately has no data row.
 NOT_RUN_OUTCOMES = (OUTSIDE_VALIDITY,)
@@ -46,15 +52,15 @@ NOT_RUN_OUTCOMES = (OUTSIDE_VALIDITY,)
 FAILURE_OUTCOMES = (ERROR, CRASHED, WALL_TIME)
 #: Outcomes of a completed measurement, whose peak force exists: the contact was pulled apart
 #: (``pulled-off``), or, in the seed protocol with non-adhesive sockets, the lower sphere left its
-#: socket hanging from the upper one (``lifted-off``).
-COMPLETED_OUTCOMES = (PULLED_OFF, LIFTED_OFF)
+#: socket hanging from the upper one (``lifted-off``) or jammed against the upper plate (``jammed``).
+COMPLETED_OUTCOMES = (PULLED_OFF, LIFTED_OFF, JAMMED)
 #: What is compared with the analytic pull-off: only runs that pulled the contact apart.
 PULLOFF_OUTCOMES = (PULLED_OFF,)
 #: Exit status of ``yade_scripts/pulloff.py`` per outcome: 0 a valid run, 3 unstable, 4 cut by
 #: simulation.max_steps, 5 error (an exception), 6 cut by simulation.max_wall_time_s; 7 crashed is
 #: the status a runner's record carries (the process died); 8 outside-validity (refused before the
 #: run, no force: a caller must not take it for a valid run) (2 is a usage error: nothing was run).
-EXIT_STATUS = {PULLED_OFF: 0, LIFTED_OFF: 0, PLATE_BROKE_FIRST: 0, NEVER_CONTACTED: 0, UNSTABLE: 3,
+EXIT_STATUS = {PULLED_OFF: 0, LIFTED_OFF: 0, JAMMED: 0, PLATE_BROKE_FIRST: 0, NEVER_CONTACTED: 0, UNSTABLE: 3,
                MAX_STEPS: 4, HELD: 0, ERROR: 5, WALL_TIME: 6, CRASHED: 7, OUTSIDE_VALIDITY: 8}
 EXIT_USAGE = 2
 

@@ -7,7 +7,7 @@ import math
 import time
 
 from analysis.numerics import validity
-from analysis.records.schema import (APPROACH, HELD, LIFTED_OFF, MAX_STEPS, NEVER_CONTACTED, OUTSIDE_VALIDITY,
+from analysis.records.schema import (APPROACH, HELD, JAMMED, LIFTED_OFF, MAX_STEPS, NEVER_CONTACTED, OUTSIDE_VALIDITY,
                                      PHASE_NAMES, PLATE_BROKE_FIRST, PULLED_OFF, UNSTABLE, WALL_TIME)
 
 from .summary import RunResult
@@ -58,7 +58,8 @@ def final_outcome(st, lift_possible):
     if not st.ss_on:
         return PULLED_OFF
     if lift_possible and not st.bot_on:
-        return LIFTED_OFF      # the lower sphere hangs from the upper one
+        # off its socket: pressed against the upper plate by the pair, or hanging free of both
+        return JAMMED if getattr(st, "lower_against_top_plate", False) else LIFTED_OFF
     if not st.plates_on:
         return PLATE_BROKE_FIRST
     return HELD
@@ -82,6 +83,9 @@ def constant_reason(s, ctx, st, final, max_steps, loop0=None):
         return "sphere-sphere contact broken %s, gap %.4g m" % (at, -d)
     if outcome == LIFTED_OFF:
         return "the lower sphere hangs from the upper one %s, socket gap %.4g m" % (at, -st.d_bot)
+    if outcome == JAMMED:
+        return ("the lower sphere is off its socket (gap %.4g m), held by the sphere-sphere contact against the "
+                "upper plate (jammed between the planes) %s" % (-st.d_bot, at))
     if outcome == PLATE_BROKE_FIRST:
         return "the sphere-sphere contact holds %s but a plate contact carrying a sphere is off" % at
     if outcome == HELD:

@@ -123,17 +123,21 @@ def readout(ctx, result, unstable):
 
     - ``sampled_peak_tensile_force_N``: the largest over every saved row;
     - ``readout_force_N`` (constant schedule): the paper's "constant value of the maximum normal
-      contact force ... once the upper plane has reached a certain distance", the largest over
-      the rows of the final hold (the plate at its final height), beside ``readout_samples`` (how
-      many rows), ``readout_window_start_s`` and ``readout_window_s`` (the hold's start and
-      length).  Null without a sample in the window; every force is null for an unstable run.
+      contact force ... once the upper plane has reached a certain distance": the force of the
+      LAST saved row of the final hold (the plate at its final height), the value the pair
+      settles to; ``readout_hold_peak_force_N``, the largest over the rows of the hold (a
+      transient at the start of the hold counts there, not in the read-out), beside
+      ``readout_samples`` (how many rows), ``readout_window_start_s`` and ``readout_window_s``
+      (the hold's start and length).  Null without a sample in the window; every force is null
+      for an unstable run.
     - the settle check of the read-out (:func:`settle_check`, SETTLE_FIELDS): ``readout_settled``
       false when the pair still moves at the end of the hold; the read-out is then no constant
       force (analysis.records.reduce nulls it in the reduced table)."""
     rows = result.rows
     out = {"sampled_peak_tensile_force_N": None if unstable or not rows else
            max(0.0, max(-r[_TOTAL] for r in rows)),
-           "readout_force_N": None, "readout_samples": None, "readout_window_start_s": None,
+           "readout_force_N": None, "readout_hold_peak_force_N": None, "readout_samples": None,
+           "readout_window_start_s": None,
            "readout_window_s": None}
     out.update(dict.fromkeys(SETTLE_FIELDS))
     sched = ctx.schedule
@@ -145,7 +149,8 @@ def readout(ctx, result, unstable):
     out.update(readout_samples=len(hold), readout_window_s=sched.hold_steps * ctx.time.dt_s,
                readout_window_start_s=None if start is None else start * ctx.time.dt_s)
     if hold and not unstable:
-        out["readout_force_N"] = max(0.0, max(hold))
+        out["readout_force_N"] = max(0.0, hold[-1])
+        out["readout_hold_peak_force_N"] = max(0.0, max(hold))
     if not unstable:
         out.update(settle_check(ctx, hold_rows))
     return out
