@@ -85,7 +85,7 @@ sweeps:
     grid:
       simulation.plate_travel_m: [2.0e-6, 8.0e-6, 2.0e-5, 1.0e-4]
       jkr.surface_energy_J_m2: &sens_gammas [100, 125, 150, 160, 170, 180, 190, 200, 225, 250, 300, 500]
-      simulation.dt_fraction: &sens_dts [0.02, 0.2]
+      simulation.dt_fraction: &sens_dts [0.05, 0.2]   # the settled states do not depend on dt (probe); 2 % costs 2.5x
   holes_sens_speed:
     description: "sensitivity: the plane speed"
     set: *holes

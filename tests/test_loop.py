@@ -266,3 +266,28 @@ def test_a_pair_still_moving_in_the_hold_is_unsettled():
     out = summary.readout(ctx, r, unstable=False)
     assert hold > 0 and out["readout_force_change"] > 0.5 and not out["readout_settled"], \
         "a force swinging by +-50 %% in the hold: change > 0.5 (about 2/3 over a period), unsettled; got %s" % out
+
+
+def _timed_hold_row(t_s, F_N, vu, vl):
+    r = list(_hold_row(F_N, vu, vl))
+    r[schema.LOG_INDEX["time_s"]] = t_s
+    return tuple(r)
+
+
+def test_a_pair_in_free_flight_is_unsettled_however_slow():
+    """Near the top of its flight a pair is slow and its force a constant 0, but it falls at g: the
+    acceleration test |v(last) - v(first)| / span <= 1e-2 g flags it (docs/physics.md#settle-check)."""
+    ctx = _constant(**{"simulation.plate_travel_m": 1e-6, "simulation.gravity": "on"})
+    g, V = ctx.bodies.gravity_m_s2, ctx.params["simulation.plate_speed_m_s"]
+    assert g == pytest.approx(9.81), "gravity on: 9.81 m/s2 expected, got %r" % g
+    t = [i * 1e-7 for i in range(5)]
+    flight = [_timed_hold_row(x, 0.0, 2e-6 - g * x, 2e-6 - g * x) for x in t]
+    c = summary.settle_check(ctx, flight)
+    assert c["readout_kinetic_energy_ratio"] < 1e-4 and c["readout_force_change"] == 0.0, \
+        "the flight window is slow (|v| <= 2e-6 m/s, 0.2 %% of V = %g m/s) with a constant force: %s" % (V, c)
+    assert c["readout_acceleration_ratio"] == pytest.approx(1.0, rel=1e-9) and not c["readout_settled"], \
+        "falling at g: acceleration ratio 1 > 1e-2, unsettled expected; got %s" % c
+    at_rest = [_timed_hold_row(x, -1e-7, 0.0, 1e-9 * (1 if i == 4 else -1)) for i, x in enumerate(t)]
+    c = summary.settle_check(ctx, at_rest)
+    assert c["readout_acceleration_ratio"] == pytest.approx(2e-9 / 4e-7 / g, rel=1e-9) and c["readout_settled"], \
+        "a change of 2e-9 m/s over 4e-7 s: ratio 5.1e-4 <= 1e-2, settled expected; got %s" % c

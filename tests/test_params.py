@@ -143,6 +143,8 @@ SHIPPED = {
     "quick.yaml": ("quick", [("particle.radius_m", 50e-6), ("material.porosity", 0.2986)]),
     "paper.yaml": ("paper", [("simulation.plate_speed_m_s", 0.05), ("simulation.plate_travel_m", 5.0e-5),
                              ("particle.radius_m", 50e-6)]),
+    "paper_holes.yaml": ("paper_holes", [("simulation.plate_speed_m_s", 0.05), ("simulation.final_hold_s", 2.0e-3),
+                                         ("simulation.hole_radius_m", 2.5e-5), ("simulation.plate_thickness_m", 2.5e-6)]),
     os.path.join("templates", "powder.yaml"): ("mypowder", [("material.cohesion_Pa", 450.0), ("particle.radius_m", 10.0e-6),
                                                          ("material.porosity", 0.55)]),
 }
@@ -160,7 +162,7 @@ def test_all_shipped_files_validate():
             assert p[key] == value, "%s: expected %s = %r, got %r" % (name, key, value, p[key])
 
 
-@pytest.mark.parametrize("name", ["default.yaml", "quick.yaml", "paper.yaml"])
+@pytest.mark.parametrize("name", ["default.yaml", "quick.yaml", "paper.yaml", "paper_holes.yaml"])
 def test_a_shipped_file_with_one_bad_value_is_refused(tmp_path, name):
     """The shipped file, copied beside its parents with the plate speed made negative: refused,
     one line naming the copy, the key and the value."""

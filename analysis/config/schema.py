@@ -178,6 +178,11 @@ SCHEMA = {
                                                    "kinetic energy 1/2 m (v_u^2 + v_l^2) in one of those rows "
                                                    "exceeds this x 1/2 m V^2 (V the plate speed; 1e-4: a speed of "
                                                    "1 % of V)"),
+    "simulation.settle_acceleration_ratio": Spec(float, "-", _non_negative, 1e-2,
+                                                 "constant schedule: the read-out is unsettled when a sphere's mean "
+                                                 "acceleration over those rows, |v(last) - v(first)| / their time "
+                                                 "span, exceeds this x g (gravity on; a pair in free flight falls "
+                                                 "at g however slow it is)"),
     "simulation.output_interval_s": Spec(float, "s", _positive, None,
                                          "EDEM-like output: the log keeps the first step at or after each "
                                          "multiple of this simulated time (null: every log_stride-th step)", True),

@@ -44,6 +44,7 @@ SUMMARY_FIELD_DOC = {
                              "max(|F| there, one sphere's weight)"),
     "readout_kinetic_energy_J": "J; constant schedule: largest 1/2 m (v_u^2 + v_l^2) of the spheres over those rows",
     "readout_kinetic_energy_ratio": "-; constant schedule: readout_kinetic_energy_J / (1/2 m V^2), V the plate speed",
+    "readout_acceleration_ratio": "-; constant schedule: larger sphere's |v(last) - v(first)| / time span over those rows, / g (null: gravity off)",
     "peak_total_tensile_force_N": "N; largest tensile total force, damping included (= peak without damping)",
     "reference_note": "text; how the reference force is defined for this law",
     "max_overlap_m": "m; largest sphere-sphere overlap reached",

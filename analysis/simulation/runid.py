@@ -16,7 +16,7 @@ def _fmt(v):
 HASH_NEUTRAL = {"simulation.socket_shape": "pyramid", "simulation.hole_radius_m": None, "simulation.plate_thickness_m": None,
                 # the settle check changes no step of a run, only its read-out's flag
                 "simulation.settle_samples": 5, "simulation.settle_force_change": 1e-2,
-                "simulation.settle_kinetic_energy_ratio": 1e-4}
+                "simulation.settle_kinetic_energy_ratio": 1e-4, "simulation.settle_acceleration_ratio": 1e-2}
 
 
 def params_hash(p):

@@ -79,10 +79,11 @@ class RunResult:
 
 _PHASE, _TOTAL = LOG_INDEX["phase"], LOG_INDEX["normal_force_N"]
 _VU, _VL = LOG_INDEX["upper_velocity_m_s"], LOG_INDEX["lower_velocity_m_s"]
+_TIME = LOG_INDEX["time_s"]
 
 #: The settle check's fields, None where it does not apply (not the constant schedule, unstable).
 SETTLE_FIELDS = ("readout_settled", "readout_settle_samples", "readout_force_change", "readout_kinetic_energy_J",
-                 "readout_kinetic_energy_ratio")
+                 "readout_kinetic_energy_ratio", "readout_acceleration_ratio")
 
 
 def settle_check(ctx, hold_rows):
@@ -94,7 +95,11 @@ def settle_check(ctx, hold_rows):
       ``simulation.settle_force_change``;
     - the kinetic energy: the largest 1/2 m (v_u^2 + v_l^2) over them (a held sphere has v = 0:
       the plate is at rest in the hold), at most ``simulation.settle_kinetic_energy_ratio`` x
-      1/2 m V^2, V the plate speed.
+      1/2 m V^2, V the plate speed;
+    - the acceleration: the larger over the two spheres of |v(last) - v(first)| / (t(last) -
+      t(first)), at most ``simulation.settle_acceleration_ratio`` x g (with gravity on): a pair in
+      free flight near the top of its path is slow, and its force is a constant 0, but it falls
+      at g.
 
     Returns the SETTLE_FIELDS; fewer than two rows cannot show a constant force: unsettled."""
     p = ctx.params
@@ -110,9 +115,16 @@ def settle_check(ctx, hold_rows):
     ke = max(0.5 * m * (r[_VU] * r[_VU] + r[_VL] * r[_VL]) for r in window)
     V = ctx.schedule.v_fast
     ratio = ke / (0.5 * m * V * V) if V > 0.0 else (0.0 if ke == 0.0 else math.inf)
+    g = ctx.bodies.gravity_m_s2
+    span = window[-1][_TIME] - window[0][_TIME]
+    accel = max(abs(window[-1][_VU] - window[0][_VU]), abs(window[-1][_VL] - window[0][_VL])) / span \
+        if span > 0.0 else 0.0
+    a_ratio = None if g <= 0.0 else accel / g
     out.update(readout_force_change=change, readout_kinetic_energy_J=ke, readout_kinetic_energy_ratio=ratio,
+               readout_acceleration_ratio=a_ratio,
                readout_settled=bool(change <= p["simulation.settle_force_change"]
-                                    and ratio <= p["simulation.settle_kinetic_energy_ratio"]))
+                                    and ratio <= p["simulation.settle_kinetic_energy_ratio"]
+                                    and (a_ratio is None or a_ratio <= p["simulation.settle_acceleration_ratio"])))
     return out
 
 
