@@ -10,9 +10,11 @@ report's captions.
 from analysis.figures.calibration import fig_calibration
 from analysis.figures.curves import fig_force_overlap
 from analysis.figures.paper import fig2a, fig2b, fig3, fig4
+from analysis.figures import holes as holes_figures
 from analysis.errors import InputValueError
 from analysis.figures.style import FigureSkipped  # noqa: F401  (re-exported: callers catch it)
 from analysis.findings.ablation import split_conditions
+from analysis.findings import holes as holes_findings
 from analysis.findings.selection import params_or_table
 
 #: Figure name -> caption (the report uses these).
@@ -46,6 +48,8 @@ for _name in PAPER_CONDITION_FIGURES:
         "speed, EDEM-like output, both particles free in their holes): the largest tensile total "
         "sphere-sphere force of every step (elastic + adhesive + damping; the paper's read-outs from the saved "
         "samples are in the ablation table). " + CAPTIONS[_name])
+#: The non-adhesive-hole configuration's figures (analysis.figures.holes), when the table holds its runs.
+CAPTIONS.update(holes_figures.CAPTIONS)
 FIGURE_NAMES = tuple(CAPTIONS)
 
 
@@ -69,6 +73,12 @@ def make_all_figures(reduced_df, out_dir, calibration=None, runs_dir=None, param
         "force_overlap": lambda: fig_force_overlap(clean, out_dir, runs_dir, p),
         "calibration": lambda: fig_calibration(calibration, out_dir),
     }
+    hole_runs = holes_findings.holes_runs(reduced_df)
+    if not hole_runs.empty:
+        for n, draw_holes in holes_figures.FIGURES.items():
+            makers[n] = lambda draw_holes=draw_holes: draw_holes(hole_runs, out_dir, p)
+    elif not only:
+        names = [n for n in names if n not in holes_figures.FIGURES]
     if paper is not None:
         draw = {"fig2a": fig2a, "fig3": fig3, "fig4": fig4}
         for n in PAPER_CONDITION_FIGURES:

@@ -198,6 +198,25 @@ def fig_sensitivity(runs, out_dir, p, name="holes_sensitivity"):
     return save(fig, out_dir, name)
 
 
+_COMMON = ("Filled: settled read-outs (the last saved force of the final hold, the pair at rest), joined per "
+           "series; hollow: unsettled runs at their last saved force, no constant force; 0 N drawn at the floor "
+           "line; the targets and one sphere's weight as horizontal lines.")
+#: Figure name -> the report's caption.
+CAPTIONS = {
+    "holes_fig2a_fig3": "Non-adhesive holes (params/paper_holes.yaml, assumed values): the paper's read-out against "
+                        "surface energy at every time step (left, cf. Fig. 2a) and at 2 % of the Rayleigh step with "
+                        "the targets (right, cf. Fig. 3); the band marks 175–225 J/m². " + _COMMON,
+    "holes_fig2b": "Non-adhesive holes: the read-out against the time step at 170 J/m² and its neighbours "
+                   "(cf. the paper's Fig. 2b), the paper's 2 % dashed. " + _COMMON,
+    "holes_fig4": "Non-adhesive holes: the linear-cohesion read-out against energy density at every time step "
+                  "(cf. the paper's Fig. 4). " + _COMMON,
+    "holes_states": "Non-adhesive holes: how every run of the assumed values ends — jammed against the upper "
+                    "plate, hanging from the upper sphere (lifted off), pulled off — filled when the pair is at "
+                    "rest at the end of the hold.",
+    "holes_sensitivity": "Non-adhesive holes: the JKR read-out against surface energy for each value of each "
+                         "unknown, one at a time (the assumed values in black). " + _COMMON,
+}
+
 FIGURES = {"holes_fig2a_fig3": fig_gamma, "holes_fig2b": fig_time_step, "holes_fig4": fig_linear,
            "holes_states": fig_states, "holes_sensitivity": fig_sensitivity}
 

@@ -24,6 +24,7 @@ from analysis.records.io import atomic_write_text
 from analysis.records.reduce import params_from_table
 from analysis.report import ablation_section
 from analysis.report import differences
+from analysis.report import holes_section
 from analysis.report import material
 from analysis.report import sections
 from analysis.report import seed_section
@@ -118,7 +119,7 @@ def _material_sections(df, p, E, Rs, table, summary, seed, params, paper, comman
     another, the seed protocol's findings alone (when it was run), in its own words."""
     if paper:
         return (differences.section(df, p, E, Rs, table, summary, seed, params["jkr.surface_energy_J_m2"])
-                + ablation_section.section(df, p, command))
+                + ablation_section.section(df, p, command) + holes_section.section(df, p))
     if not seed.get("runs"):
         return []
     return ["## The `seed` protocol", ""] + seed_section.seed_protocol(seed, material.particle_phrase(p))

@@ -36,6 +36,11 @@ FIGURE_TITLES = {
 }
 FIGURE_TITLES.update({n + "_paper": FIGURE_TITLES[n] + ", under the paper's conditions"
                       for n in ("fig2a", "fig2b", "fig3", "fig4")})
+FIGURE_TITLES.update({"holes_fig2a_fig3": "Non-adhesive holes: read-out against surface energy (paper's Figs 2a, 3)",
+                      "holes_fig2b": "Non-adhesive holes: read-out against time step (paper's Fig. 2b)",
+                      "holes_fig4": "Non-adhesive holes: linear cohesion against energy density (paper's Fig. 4)",
+                      "holes_states": "Non-adhesive holes: how each run ends",
+                      "holes_sensitivity": "Non-adhesive holes: sensitivity to the unknowns"})
 
 
 def _sentence_case(text):
