@@ -125,7 +125,8 @@ def _check_files(paths, what, formats=("png",)):
 
 def test_every_figure_is_written(study):
     figs = study["figs"]
-    expected = [n for n in figures.FIGURE_NAMES if not n.endswith(figures.PAPER_SUFFIX)]   # no paper-condition runs
+    # no paper-condition runs, no run of the non-adhesive-hole configuration
+    expected = [n for n in figures.FIGURE_NAMES if not n.endswith(figures.PAPER_SUFFIX) and not n.startswith("holes_")]
     assert sorted(figs) == sorted(expected), "expected all of %s, got %s" % (expected, sorted(figs))
     for name, paths in figs.items():
         _check_files(paths, name)
@@ -446,7 +447,8 @@ def test_cli_report(study, tmp_path):
     assert "reduced.csv --out" in md and "--only fig2a" in md, "the commands must name the table and each figure"
     with open(tmp_path / "report.html", encoding="utf-8") as fh:
         assert fh.read().count("data:image/png;base64,") == len([n for n in figures.FIGURE_NAMES
-                                                                 if not n.endswith(figures.PAPER_SUFFIX)])
+                                                                 if not n.endswith(figures.PAPER_SUFFIX)
+                                                                 and not n.startswith("holes_")])
 
 
 def _axes_with_ylabel(fig, label):

@@ -163,7 +163,10 @@ def _hanging_lines(runs, W):
     lifted, hanging = _lifted(runs), _of(runs, seed_findings.HANGING)
     if not hanging:
         return ["- **Hanging**: none of the %d runs that left their socket reached a hanging state (no stretch of "
-                "%d or more rows off the socket with the tension within %s of W to its end)."
+                "%d or more rows off the socket with the tension within %s of W to its end). That holds by "
+                "construction for the accuracy-driven schedule, which stops a run once the lower sphere is "
+                "simulation.gap_margin_ratio off its socket; the constant plane speed goes on to the end state, "
+                "jammed against the upper plate or hanging (params/paper_holes.yaml, its own report section)."
                 % (len(lifted), seed_findings.MIN_HANGING_ROWS, percent(seed_findings.HANGING_TOLERANCE)), ""]
     t = [x["hanging"]["tension_N"] / W for x in hanging]
     n = [x["hanging"]["newton_N"] / W for x in hanging if math.isfinite(x["hanging"]["newton_N"])]
