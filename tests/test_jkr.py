@@ -21,6 +21,7 @@ import pytest
 
 from numerics import bisect, golden_min
 
+from analysis.physics import jkr
 from analysis.physics.jkr import BREAKOFF_CONVENTIONS, DEFAULT_BREAKOFF, JKRContact, JKRContactV1, JKRCurve
 
 GAMMAS = [1e-4, 2.87e-2, 1.0, 500.0]          # J/m2
@@ -619,3 +620,17 @@ def test_v1_fine_sweep_peak_equals_pulloff(g, R, E):
         peak = sweep_peak(JKRContactV1(g, E, R), part)
         assert peak == pytest.approx(F_c, rel=1e-6), approx_msg("V1 sweep peak", F_c, peak)
         assert peak <= F_c * (1 + 1e-12), "peak %r exceeds F_c %r" % (peak, F_c)
+
+
+def test_zero_force_overlap_and_its_inverse():
+    """u^3 = 6 on the stable branch: delta_0 = (6^(4/3) - 4 x 6^(1/3)) delta_s = 3.634 delta_s, the
+    force there 0; surface_energy_for_zero_force_overlap inverts it (delta_0 grows as gamma^(2/3))."""
+    c = jkr.JKRCurve(200.0, 1.3333333e8, 2.5e-5)
+    expected = (6.0 ** (4.0 / 3.0) - 4.0 * 6.0 ** (1.0 / 3.0)) * c.delta_s
+    assert c.zero_force_overlap == pytest.approx(expected, rel=1e-12), "3.634 delta_s expected"
+    assert abs(c.force_of_overlap(c.zero_force_overlap)) < 1e-12 * c.pulloff_force, \
+        "zero force at delta_0 expected, got %r N" % c.force_of_overlap(c.zero_force_overlap)
+    g = jkr.surface_energy_for_zero_force_overlap(c.zero_force_overlap, 1.3333333e8, 2.5e-5)
+    assert g == pytest.approx(200.0, rel=1e-12), "200 J/m2 expected back, got %r" % g
+    assert jkr.JKRCurve(400.0, 1.3333333e8, 2.5e-5).zero_force_overlap == pytest.approx(
+        c.zero_force_overlap * 2.0 ** (2.0 / 3.0), rel=1e-12), "delta_0 proportional to gamma^(2/3) expected"

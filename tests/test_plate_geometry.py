@@ -128,3 +128,16 @@ def test_context_refuses_a_plate_that_blocks_the_spheres():
     with pytest.raises(InputValueError, match="below the sphere radius"):
         _seed_context("simulation.socket_shape=hole", "simulation.hole_radius_m=6e-5",
                       "simulation.plate_thickness_m=1e-6")
+
+
+def test_jam_overlap_of_the_hole_and_the_pyramid():
+    """The pair overlap at which the lower sphere, hanging from the seated upper sphere, touches
+    the upper plate.  Hole (a = 0.5 R, t = 0.05 R, seat 0): the lower centre at R from the bottom
+    rim, 2R - d = t + 2 sqrt(R^2 - a^2): d = (2 - 0.05 - sqrt 3) R = 0.2179492 R.  Pyramid (45 deg):
+    the faces' lower edges touched at dz = -1.78815 R (above): d = 0.21185 R."""
+    R = 5e-5
+    d = pg.jam_overlap(pg.HoleRim(R, 0.5 * R, 0.05 * R), 0.0)
+    assert d / R == pytest.approx(2.0 - 0.05 - math.sqrt(3.0), rel=1e-9), \
+        "hole: jam overlap (2 - 0.05 - sqrt 3) R = 0.2179492 R expected, got %.7f R" % (d / R)
+    d = pg.jam_overlap(pg.SocketFace(R, 45.0), 0.0)
+    assert d / R == pytest.approx(2.0 - 1.78815, abs=1e-5), "pyramid: 0.21185 R expected, got %.6f R" % (d / R)

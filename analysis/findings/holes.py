@@ -35,7 +35,9 @@ import numpy as np
 import pandas as pd
 
 from analysis.findings.ablation import force_floor, relative_change, steep_change
+from analysis.physics import jkr
 from analysis.records.reduce import PARAM_PREFIX
+from analysis.simulation import plate_geometry
 
 #: The values the paper does not give, swept one at a time: (label, parameter key).
 UNKNOWNS = (
@@ -106,11 +108,42 @@ def holes_runs(df):
         "run_id": sub["run_id"].to_numpy(),
         "other_plate_contact_steps": pd.to_numeric(sub.get("other_plate_contact_steps"),
                                                    errors="coerce").to_numpy()})
+    for col in GEOMETRY_COLUMNS:
+        out[col] = pd.to_numeric(sub[col], errors="coerce").to_numpy() if col in sub else np.nan
+    out["socket_angle_deg"] = pd.to_numeric(_param(sub, "simulation.socket_angle_deg"), errors="coerce").to_numpy()
+    out["plate_thickness_m"] = pd.to_numeric(_param(sub, "simulation.plate_thickness_m"), errors="coerce").to_numpy()
+    out["radius_m"] = pd.to_numeric(_param(sub, "particle.radius_m"), errors="coerce").to_numpy()
     out.loc[~out["settled"], "readout_N"] = np.nan
     for _, key in UNKNOWNS:
         v = _param(sub, key).to_numpy()
         out[key] = [None if not _is_set(a) else (a if isinstance(a, str) else float(a)) for a in v]
     return out
+
+
+#: Summary columns the threshold prediction needs (sphere-sphere E*, R*; the upper sphere's seat).
+GEOMETRY_COLUMNS = ("effective_modulus_Pa", "effective_radius_m", "seat_overlap_top_m")
+
+
+def predicted_threshold(runs):
+    """The surface energy [J/m2] above which a JKR pair cannot hang free of the upper plate, from
+    the first run of ``runs`` (one geometry): the zero-force overlap of the pair's curve
+    (analysis.physics.jkr) equal to the jam overlap of the geometry
+    (analysis.simulation.plate_geometry.jam_overlap), with the jam overlap [m];
+    (None, None) without the geometry's parameters."""
+    if runs is None or not len(runs):
+        return None, None
+    r = runs.iloc[0]
+    try:
+        R, E, Rs = float(r["radius_m"]), float(r["effective_modulus_Pa"]), float(r["effective_radius_m"])
+        seat = float(r["seat_overlap_top_m"]) if np.isfinite(r["seat_overlap_top_m"]) else 0.0
+        if r["simulation.socket_shape"] == "hole":
+            geometry = plate_geometry.HoleRim(R, float(r["simulation.hole_radius_m"]), float(r["plate_thickness_m"]))
+        else:
+            geometry = plate_geometry.SocketFace(R, float(r["socket_angle_deg"]))
+        d = plate_geometry.jam_overlap(geometry, seat)
+        return jkr.surface_energy_for_zero_force_overlap(d, E, Rs), d
+    except (TypeError, ValueError, KeyError):
+        return None, None
 
 
 def baseline_values(runs):
@@ -301,7 +334,9 @@ def sensitivity(runs, targets_N):
                 s = gd.set_index("x")["readout_N"].sort_index()
                 window = s[(s.index >= STEEP_WINDOW_J_M2[0]) & (s.index <= STEEP_WINDOW_J_M2[1])]
                 steep = steep_change(window.to_dict(), force_floor(targets_N), targets_N) if law == "jkr" else {}
+                gamma_star, jam = predicted_threshold(gd) if law == "jkr" else (None, None)
                 rows.append({"key": key, "value": value if key else None, "law": law, "dt_fraction": float(dt),
+                             "predicted_threshold_J_m2": gamma_star, "jam_overlap_m": jam,
                              "runs": int(len(gd)), "unsettled": int((~gd["settled"]).sum()),
                              "jammed": int((gd["outcome"] == JAMMED).sum()),
                              "hanging": int((gd["outcome"] == HANGING).sum()),

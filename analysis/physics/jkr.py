@@ -173,6 +173,13 @@ class JKRCurve:
         return -8.0 / 9.0 * self.pulloff_force
 
     @property
+    def zero_force_overlap(self):
+        """Overlap of zero force on the stable branch [m] (u^3 = 6: delta = (6^(4/3) - 4 6^(1/3))
+        delta_s): where a free pair comes to rest under no load."""
+        u = 6.0 ** (1.0 / 3.0)
+        return self.delta_s * (u ** 4 - 4.0 * u)
+
+    @property
     def turning_point_radius(self):
         """a_t = (pi gamma R*^2 / (4 E*))^(1/3)  [m]: where d delta / da = 0."""
         return self.a_t
@@ -375,3 +382,12 @@ class JKRContactV1:
     def contact_radius(self):
         """Contact radius of the last ``force`` call  [m] (0 below delta_c)."""
         return self.curve.a_t * self.u * self.u if self.in_contact else 0.0
+
+
+def surface_energy_for_zero_force_overlap(overlap_m, E_eff, R_eff):
+    """The surface energy [J/m2] whose zero-force overlap (JKRCurve.zero_force_overlap) is
+    ``overlap_m``: it grows as gamma^(2/3) (delta_s = a_t^2 / R*, a_t^3 proportional to gamma)."""
+    if not overlap_m > 0.0:
+        raise ValueError("the zero-force overlap must be > 0, got %r m" % overlap_m)
+    ref = JKRCurve(1.0, E_eff, R_eff).zero_force_overlap
+    return (overlap_m / ref) ** 1.5

@@ -43,6 +43,21 @@ def _states_lines(base):
                            "settled jammed read-outs [N]"], rows)
 
 
+def _mechanism(base):
+    """The jam criterion and its prediction for the assumed geometry."""
+    gamma_star, jam = holes.predicted_threshold(base[base["law"] == "jkr"])
+    if gamma_star is None:
+        return ""
+    R = float(base["radius_m"].iloc[0])
+    return ("A pair hanging from the seated upper sphere comes to rest at the overlap of zero force of its JKR "
+            "curve, δ₀ = 3.634 δ_s ∝ γ^(2/3) (analysis.physics.jkr); the lower sphere then touches the upper plate "
+            "when δ₀ reaches the geometry's jam overlap, here %s m = %s R (analysis.simulation.plate_geometry."
+            "jam_overlap). Below the predicted γ* = %s J/m² the pair can hang free of the upper plate (read-out: "
+            "one sphere's weight); above it the pair pulls the lower sphere against the upper plate and the "
+            "read-out is the static tension that the plate's push balances (jammed). The table shows where the "
+            "runs actually end." % (number(jam, 4), number(jam / R, 4), number(gamma_star, 4)))
+
+
 def _observation_lines(obs, weight_N, targets_N):
     a, b, c, d = obs["fig2a"], obs["fig2b"], obs["fig3"], obs["fig4"]
     out = []
@@ -94,7 +109,8 @@ def _sensitivity_lines(rows, base):
             continue
         what = "assumed values" if r["key"] is None else "%s = %s" % (labels[r["key"]], number(r["value"], 4))
         table.append([what, percent(r["dt_fraction"], 3), r["runs"], r["unsettled"], r["jammed"], r["hanging"],
-                      number(r["hanging_max"]), number(r["jammed_min"]), number(r["F200_N"], 3), number(r["F300_N"], 3),
+                      number(r["hanging_max"]), number(r["jammed_min"]), number(r["predicted_threshold_J_m2"], 4),
+                      number(r["F200_N"], 3), number(r["F300_N"], 3),
                       "–" if not r["steep_gamma"] else "%s – %s" % (number(r["steep_gamma"][0]),
                                                                     number(r["steep_gamma"][1])),
                       number(r["targets_inside"])])
@@ -103,7 +119,7 @@ def _sensitivity_lines(rows, base):
             "(sweeps holes_sens_* of params/paper_holes.yaml):" % assumed, "",
             markdown_table(["set-up", "dt / dt_R", "runs", "unsettled", "jammed", "hanging",
                             "largest γ hanging below the jams", "γ from which all settled are jammed",
-                            "F at 200 J/m² [N]", "F at 300 J/m² [N]", "steep change γ [J/m²]", "targets inside?"],
+                            "predicted γ* [J/m²]", "F at 200 J/m² [N]", "F at 300 J/m² [N]", "steep change γ [J/m²]", "targets inside?"],
                            table), ""]
 
 
@@ -131,7 +147,8 @@ def section(df, p):
                                                      for o, n in sorted(states["by_outcome"].items())),
                 ", ".join("%s %d" % (OUTCOME_WORDS.get(o, o), n) for o, n in sorted(states["settled"].items())),
                 number(weight_N, 4)), "",
-             "### How the runs end, per time step (JKR, assumed values)", "", _states_lines(base_runs), "",
+             "### How the runs end, per time step (JKR, assumed values)", "", _mechanism(base_runs), "",
+             _states_lines(base_runs), "",
              "### The paper's observations in this configuration", ""]
     lines += _observation_lines(obs, weight_N, targets_N) + [""]
     lines += ["### Sensitivity to the unknowns", ""] + _sensitivity_lines(sens, base)

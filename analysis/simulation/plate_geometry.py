@@ -164,3 +164,26 @@ def hole_clearance(radius_m, hole_radius_m, thickness_m, top_seat_m):
     sqrt(a^2 + w^2) - R with w = 2R - t - sqrt((R - seat)^2 - a^2) (docs/physics.md#hole-plates)."""
     rim = HoleRim(radius_m, hole_radius_m, thickness_m)
     return rim.distance(rim.seat_height(top_seat_m) - 2.0 * radius_m)[0] - radius_m
+
+
+def jam_overlap(geometry, top_seat_m):
+    """The sphere-sphere overlap [m] at which the lower sphere, hanging on the axis 2R - overlap
+    below the upper sphere seated with ``top_seat_m``, first touches the upper plate (its socket
+    faces or its hole's bottom rim): a pair whose overlap at zero force exceeds this cannot hang
+    free of the upper plate, it jams against it (docs/physics.md#the-papers-set-up-whole).
+    Bisection on the overlap in [0, R]: the lower sphere's overlap with the plate grows with it."""
+    R = geometry.radius_m
+    seat = geometry.seat_height(top_seat_m)
+    gap = lambda d: geometry.distance(seat - 2.0 * R + d)[0] - R
+    lo, hi = 0.0, R
+    if gap(lo) <= 0.0:
+        return 0.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if mid == lo or mid == hi:
+            break
+        if gap(mid) > 0.0:
+            lo = mid
+        else:
+            hi = mid
+    return hi
