@@ -71,6 +71,17 @@ sweeps:
     grid:
       jkr.surface_energy_J_m2: [1, 25, 50, 75, 100, 125, 150, 160, 170, 180, 190, 200, 250, 300, 400, 500]
       simulation.dt_fraction: [0.1, 0.2, 0.4]
+  holes_long_hold_fig3:
+    description: "non-adhesive holes, a 2e-2 s hold at the paper's 2 % where the 2e-3 s hold leaves the pair rattling (Fig 3)"
+    set: {<<: *holes, simulation.final_hold_s: 2.0e-2}
+    grid:
+      jkr.surface_energy_J_m2: [100, 110, 120, 130, 140, 150, 160, 170]
+      simulation.dt_fraction: [0.02]
+  holes_long_hold_fig2b:
+    description: "non-adhesive holes, a 2e-2 s hold at 170 J/m2 at every time step of Fig 2b"
+    set: {<<: *holes, simulation.final_hold_s: 2.0e-2, jkr.surface_energy_J_m2: 170}
+    grid:
+      simulation.dt_fraction: [0.01, 0.015, 0.02, 0.025, 0.03, 0.05, 0.1, 0.2, 0.4]
   holes_linear_energy_density:
     description: "non-adhesive holes, linear-cohesion read-out against energy density (Fig 4)"
     set: &holes_linear {<<: *holes, simulation.law: linear}

@@ -104,3 +104,15 @@ def test_convergence_step_reports_the_first_step_outside_the_tolerance():
     c = holes.convergence_step({0.01: 1.0, 0.02: 1.005, 0.05: 1.2, 0.1: 1.0})
     assert c["converged_dt"] == 0.02 and c["next_dt"] == 0.05 and c["next_change"] == pytest.approx(0.2 / 1.2), \
         "within 1 %% to 2 %%, then 0.2/1.2 at 5 %% expected; got %s" % c
+
+
+def test_an_unsettled_read_out_is_replaced_by_its_longer_hold_twin():
+    """120 J/m2 at 2 %: unsettled at the assumed 2e-3 s hold, settled at m g with 2e-2 s: the
+    observations use the twin (hold_s 2e-2), every other row keeps the assumed hold."""
+    long = [_row(120, 0.02, "lifted-off", WEIGHT, **{"simulation.final_hold_s": 2e-2})]
+    merged = holes.with_long_holds(holes.holes_runs(_table(long)))
+    r = merged[(merged["x"] == 120) & np.isclose(merged["dt_fraction"], 0.02)]
+    assert len(r) == 1 and bool(r["settled"].iloc[0]) and r["readout_N"].iloc[0] == WEIGHT \
+        and r["hold_s"].iloc[0] == 2e-2, "the 2e-2 s twin's settled m g = %g N expected; got %s" % (
+            WEIGHT, r.to_dict("records"))
+    assert set(merged[merged["x"] != 120]["hold_s"]) == {2e-3}, "the other rows keep the 2e-3 s hold"

@@ -10,6 +10,7 @@ F_vdW,1, F_vdW,2 and one sphere's weight m g are the horizontal lines.
 """
 import matplotlib
 import numpy as np
+import pandas as pd
 
 from analysis.findings import holes as holes_mod
 from analysis.findings.ablation import force_floor
@@ -52,28 +53,40 @@ def _series(ax, runs, x_col, group_col, colors, labels, floor):
     for g in sorted(runs[group_col].dropna().unique()):
         s = runs[runs[group_col] == g].sort_values(x_col)
         ok = s[s["settled"]]
-        ax.plot(ok[x_col], np.maximum(ok["readout_N"], floor), "o-", color=colors[g], ms=4.5, lw=1.0,
-                label=labels(g))
+        # NaN at the unsettled points: the line breaks there instead of bridging them
+        y = np.where(s["settled"].to_numpy(bool), np.maximum(s["readout_N"].to_numpy(float), floor), np.nan)
+        ax.plot(s[x_col], y, "o-", color=colors[g], ms=4.5, lw=1.0, label=labels(g))
+        if "hold_s" in s and len(ok):
+            hold = pd.to_numeric(ok["hold_s"], errors="coerce")
+            longer = ok[hold > hold.min()] if hold.notna().any() else ok.iloc[:0]
+            if len(longer):
+                ax.plot(longer[x_col], np.maximum(longer["readout_N"], floor), "D", mfc="none", mec="k", ms=7)
         bad = s[~s["settled"]]
         if len(bad):
             ax.plot(bad[x_col], np.maximum(bad["unsettled_N"].fillna(0.0), floor), "o", mfc="none",
                     color=colors[g], ms=6)
 
 
-def _unsettled_legend(ax):
+def _unsettled_legend(ax, runs=None):
     ax.plot([], [], "o", mfc="none", color="0.3", label="unsettled at the end of the hold (no constant force)")
+    if runs is not None and "hold_s" in runs and pd.to_numeric(runs["hold_s"], errors="coerce").nunique() > 1:
+        ax.plot([], [], "D", mfc="none", mec="k", ms=7,
+                label="settled only with the longer hold %.3g s" % pd.to_numeric(runs["hold_s"]).max())
 
 
 @styled
 def fig_gamma(runs, out_dir, p, name="holes_fig2a_fig3"):
     """Figs 2a and 3: the JKR read-out against gamma at every time step, and at 2 % with the targets."""
-    jk = holes_mod.split_variants(runs)[0]
+    jk = holes_mod.with_long_holds(runs)
     jk = jk[jk["law"] == "jkr"]
     if jk.empty:
         return skip(name, "no baseline JKR run of the non-adhesive-hole configuration")
     fig, (a, b) = panels(2, "Non-adhesive holes: the paper's read-out against surface energy "
                          "(cf. the paper's Figs 2a and 3)")
-    dts = sorted(jk["dt_fraction"].unique())
+    # the time steps of the surface-energy grid (not those run at one surface energy only, Fig 2b's)
+    counts = jk.groupby("dt_fraction")["x"].nunique()
+    dts = sorted(counts[counts > 2].index)
+    jk = jk[jk["dt_fraction"].isin(dts)]
     colors = _dt_colors(dts)
     lab = lambda d: r"$\Delta t$ = %s of $\Delta t_R$" % percent_label(d)
     for ax, sub, title in ((a, jk, "every time step (Fig 2a)"),
@@ -81,7 +94,7 @@ def fig_gamma(runs, out_dir, p, name="holes_fig2a_fig3"):
                             r"$\Delta t$ = 2 % of $\Delta t_R$, with the targets (Fig 3)")):
         floor = _reference_lines(ax, p)
         _series(ax, sub, "x", "dt_fraction", colors, lab, floor)
-        _unsettled_legend(ax)
+        _unsettled_legend(ax, sub)
         ax.axvspan(*holes_mod.NEAR_200_J_M2, color="0.9", zorder=0, label="near 200 J/m² (the paper's steep change)")
         ax.set_yscale("log")
         finish(ax, title, GAMMA_LABEL, READOUT_LABEL)
@@ -91,7 +104,7 @@ def fig_gamma(runs, out_dir, p, name="holes_fig2a_fig3"):
 @styled
 def fig_time_step(runs, out_dir, p, name="holes_fig2b"):
     """Fig 2b: the JKR read-out against the time step at 170 J/m2 (and the neighbouring energies run)."""
-    jk = holes_mod.split_variants(runs)[0]
+    jk = holes_mod.with_long_holds(runs)
     jk = jk[jk["law"] == "jkr"]
     g170 = jk[np.isclose(jk["x"], holes_mod.FIG2B_GAMMA)]
     if g170.empty:
@@ -103,7 +116,7 @@ def fig_time_step(runs, out_dir, p, name="holes_fig2b"):
     colors = {g: cmap(0.85 * i / max(1, len(gammas) - 1)) for i, g in enumerate(gammas)}
     _series(ax, jk[jk["x"].isin(gammas)], "dt_fraction", "x", colors,
             lambda g: r"$\gamma$ = %g J/m$^2$" % g, floor)
-    _unsettled_legend(ax)
+    _unsettled_legend(ax, jk)
     ax.axvline(holes_mod.FIG2B_CONVERGED_DT, color="k", ls="--", lw=0.9, label="2 % (the paper: converged below)")
     ax.set_xscale("log")
     ax.set_yscale("log")

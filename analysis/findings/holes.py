@@ -184,6 +184,32 @@ def split_variants(runs):
     return runs[is_base], {k: pd.DataFrame(v) for k, v in variants.items()}, base
 
 
+def with_long_holds(runs):
+    """The baseline runs, each unsettled one replaced by its settled twin with a longer final hold
+    (the same law, parameter and time step, every other unknown at its assumed value), when the
+    runs hold one: the read-out the configuration settles to, which the assumed hold was too short
+    to show.  Column ``hold_s`` says which hold each row's read-out comes from."""
+    base_runs, variants, base = split_variants(runs)
+    out = base_runs.copy()
+    out["hold_s"] = base["simulation.final_hold_s"]
+    hold0 = base["simulation.final_hold_s"]
+    longer = [g for (k, v), g in variants.items() if k == "simulation.final_hold_s" and hold0 is not None
+              and float(v) > float(hold0)]
+    if not longer:
+        return out
+    long_runs = pd.concat(longer)
+    long_runs = long_runs[long_runs["settled"]]
+    for i, r in out[~out["settled"]].iterrows():
+        twin = long_runs[(long_runs["law"] == r["law"]) & np.isclose(long_runs["x"], r["x"])
+                         & np.isclose(long_runs["dt_fraction"], r["dt_fraction"])]
+        if len(twin):
+            t = twin.sort_values("simulation.final_hold_s").iloc[0]
+            for col in ("outcome", "settled", "readout_N", "unsettled_N", "run_id"):
+                out.at[i, col] = t[col]
+            out.at[i, "hold_s"] = t["simulation.final_hold_s"]
+    return out
+
+
 def end_states(runs):
     """{outcome: runs} and how many of them settled: {"by_outcome": {o: n}, "settled": {o: n}}."""
     by, settled = {}, {}
@@ -314,8 +340,9 @@ def fig4(linear_runs):
 
 
 def observations(runs, targets_N):
-    """The four observations (module docstring) for the baseline runs of ``runs`` (holes_runs)."""
-    base, _, _ = split_variants(runs)
+    """The four observations (module docstring) for the baseline runs of ``runs`` (holes_runs),
+    their unsettled read-outs replaced by a longer hold's where one settled (:func:`with_long_holds`)."""
+    base = with_long_holds(runs)
     jkr_ = base[base["law"] == "jkr"]
     lin = base[base["law"] == "linear"]
     return {"fig2a": fig2a(jkr_), "fig2b": fig2b(jkr_), "fig3": fig3(jkr_, targets_N), "fig4": fig4(lin)}
