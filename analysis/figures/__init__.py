@@ -14,18 +14,25 @@ from analysis.errors import InputValueError
 from analysis.figures.style import FigureSkipped  # noqa: F401  (re-exported: callers catch it)
 from analysis.findings.ablation import split_conditions
 from analysis.findings.selection import params_or_table
+from analysis.findings.strain import SMALL_STRAIN_RATIO
+
+#: The sentence of the JKR force-against-gamma captions on the shaded range (analysis.figures.paper).
+SMALL_STRAIN_SENTENCE = ("Where shaded, γ is outside small strain: the JKR contact radius at zero overlap a₀ "
+                         "exceeds %g of the particle radius there, so the JKR results are formula outputs beyond the "
+                         "theory's range." % SMALL_STRAIN_RATIO)
 
 #: Figure name -> caption (the report uses these).
 CAPTIONS = {
     "fig2a": "JKR pull-off force against surface energy at several time steps (fractions of the Rayleigh "
              "step), with the analytic pull-off F_c = 3πγR* (solid) and the paper's eq (8), 1.5πγR* "
-             "(dashed); below each panel F/F_ref − 1 against the analytic reference; cf. the paper's Fig. 2a.",
+             "(dashed); below each panel F/F_ref − 1 against the analytic reference; cf. the paper's Fig. 2a. "
+             + SMALL_STRAIN_SENTENCE,
     "fig2b": "JKR pull-off force against the time-step fraction at γ = 170 J/m² (or the nearest surface "
              "energy swept), with the analytic reference, the band of ±tolerance around the smallest-step "
              "force, and the paper's 2 %; the same force scale on both panels, the completed runs that are not "
              "pull-offs (e.g. lifted off) marked, F/F_ref − 1 below; cf. the paper's Fig. 2b.",
     "fig3": "JKR pull-off force against surface energy at a time step of 2 % of the Rayleigh step, with the "
-            "targets F_vdW,1 and F_vdW,2; cf. the paper's Fig. 3.",
+            "targets F_vdW,1 and F_vdW,2; cf. the paper's Fig. 3. " + SMALL_STRAIN_SENTENCE,
     "fig4": "Linear-cohesion pull-off force against energy density at several time steps, with the targets "
             "and the analytic F_min ∝ k³; below each panel F/F_ref − 1 against the runs' references; cf. the "
             "paper's Fig. 4.",

@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 
 from analysis.findings.paper import PAPER_FIG2B_GAMMA, PAPER_FIG3_DT_FRACTION, is_paper_material
+from analysis.findings.strain import SMALL_STRAIN_RATIO
 from analysis.findings.selection import (fig2b_surface_energy, main_breakoff, nearest, params_or_table,
                                          protocols_present, sphere_contact, usable_runs_of_law)
 from analysis.figures.style import (excluded_note, finish, finish_with_residuals, log_axes, panels,
@@ -65,6 +66,30 @@ def _jkr_analytic(ax, gammas, E, R, eq8=True):
         ax.plot(g, F8, "k--", lw=1.2, label=r"paper's eq (8): $1.5\pi\gamma R^*$ (half of $F_c$)")
         out += list(F8)
     return out
+
+
+def small_strain_limit_gamma(E, Rs, R, ratio=SMALL_STRAIN_RATIO):
+    """The surface energy [J/m2] above which the JKR contact radius at zero overlap a_0 =
+    (4 pi gamma R*^2 / E*)^(1/3) (jkr.JKRCurve.snap_in_radius) exceeds ``ratio`` of the particle
+    radius R: gamma = (ratio R)^3 E* / (4 pi R*^2), found as a_0 grows as gamma^(1/3) from jkr's
+    a_0 at 1 J/m2 (one definition of a_0)."""
+    a0_unit = jkr.JKRCurve(1.0, E, Rs).snap_in_radius
+    return (ratio * R / a0_unit) ** 3
+
+
+def _small_strain_span(axes, gammas, E, Rs, R):
+    """Shade the swept surface energies where a_0/R > SMALL_STRAIN_RATIO (JKR results there are
+    formula outputs outside small-strain theory) on every axis of ``axes``, the legend entry on
+    the first; the span never widens the axis (it ends at the largest gamma swept)."""
+    g = np.asarray([x for x in gammas if np.isfinite(x) and x > 0], float)
+    limit = small_strain_limit_gamma(E, Rs, R)
+    if not len(g) or g.max() <= limit:
+        return None
+    for i, ax in enumerate(a for a in axes if a is not None):
+        ax.axvspan(max(limit, g.min()), g.max(), color="0.5", alpha=0.12, lw=0,
+                   label=(r"outside small strain ($a_0/R$ > %g: $\gamma$ > %.3g J/m$^2$)" % (SMALL_STRAIN_RATIO, limit))
+                   if i == 0 else None)
+    return limit
 
 
 def force_residuals(sub, x="parameter"):
@@ -139,6 +164,7 @@ def draw_fig2a(df, params=None):
         ys = _series_by_dt(ax, sub, ax_res=ax_res)
         ys += _jkr_analytic(ax, sub["parameter"], E, R)
         ys += _weight_line(ax, proto, p)
+        _small_strain_span((ax, ax_res), sub["parameter"], E, R, references.contact_setup(p)["radius_m"])
         _finish_force_panel(ax, sub["parameter"], ys, n_out if proto == protos[0] else 0,
                             "protocol %s: force vs surface energy" % proto, GAMMA_LABEL, ax_res)
     return fig, None
@@ -285,6 +311,7 @@ def fig3(df, out_dir, params=None, dt_fraction=PAPER_FIG3_DT_FRACTION, name="fig
         ys = _series_by_dt(ax, sub)
         ys += _jkr_analytic(ax, sub["parameter"], E, R)
         ys += _target_lines(ax, p) + _weight_line(ax, proto, p)
+        _small_strain_span((ax,), sub["parameter"], E, R, references.contact_setup(p)["radius_m"])
         _finish_force_panel(ax, sub["parameter"], ys, n_out if proto == protos[0] else 0,
                             r"protocol %s, $\Delta t$ = %s of $\Delta t_R$" % (proto, percent_label(d)), GAMMA_LABEL)
     return save(fig, out_dir, name)
