@@ -10,6 +10,18 @@ from analysis.records.io import atomic_write_json
 #: Keys every entry of the calibration's ``results`` list carries.
 CALIBRATION_RESULT_KEYS = ("law", "target", "target_force_N", "parameter_name", "analytic_parameter",
                            "simulated_parameter")
+#: Keys a result may carry besides (records written before them lack them): the time step for a DEM
+#: code that moves the plane at one constant speed, at the calibrated parameter (the calibrate step,
+#: analysis.numerics.sampling.constant_speed_recommendation; docs/physics.md#time-step-per-schedule).
+CONSTANT_SPEED_KEYS = {
+    "constant_speed_plate_speed_m_s": "m/s; the plane speed V (the study's simulation.plate_speed_m_s)",
+    "constant_speed_tolerance": "-; the relative pull-off error the step keeps (1e-2)",
+    "constant_speed_dt_s": "s; the largest time step whose worst-placed sample misses the pull-off by "
+                           "at most the tolerance at V",
+    "constant_speed_dt_fraction": "-; constant_speed_dt_s / the Rayleigh step (above 1: sampling does not "
+                                  "limit the step)",
+    "constant_speed_increment_m": "m; V constant_speed_dt_s, the overlap increment per step at the bound",
+}
 
 
 def load_calibration(calibration):

@@ -90,7 +90,7 @@ def build_markdown(results_dir, reduced_df, calibration, convergence, figures, p
     seed = seed_analysis(df, p, runs_dir)
     paper = material.is_paper_material(p)
     popt = sections.params_option(params)
-    rec = material.recommendation_lines(summary, results_dir, df)
+    rec = material.recommendation_lines(summary, results_dir, df) + sections.constant_speed_lines(cal)
     md = sections.title(len(df) if df is not None else 0, reduced_shown, paper,
                         params.get("material.name") or p.get("material.name"))
     md += sections.summary(cal, summary, tolerance, seed, E, Rs, paper, rec)

@@ -17,7 +17,10 @@ Reported: the parameter, its numerical uncertainty (the remaining force mismatch
 simulation's own discretisation error, |F_sim - F_analytic| / F_analytic, both mapped through
 the sensitivity; it carries no uncertainty of the target force itself), and the simulated sensitivity d ln F / d ln x between the bracket points — the
 paper's "a small change of the parameter gives an order-of-magnitude change of the force",
-quantified: a relative change dx/x changes the force by (d ln F / d ln x) dx/x.
+quantified: a relative change dx/x changes the force by (d ln F / d ln x) dx/x.  Also, for a
+DEM code that moves the plane at the constant speed ``simulation.plate_speed_m_s``, the time step
+that keeps the pull-off within 1 % at the calibrated parameter (the sampling bound,
+analysis.numerics.sampling; keys: analysis.records.calibration.CONSTANT_SPEED_KEYS).
 
 All simulations of one round (every law and target) go to the runner together, so YADE's
 start-up is paid once per core per round.
@@ -27,6 +30,7 @@ import sys
 
 from analysis.config.sweep import RunSpec, run_id_for
 from analysis.errors import InputValueError
+from analysis.numerics import sampling
 from analysis.physics import inverse, references
 from analysis.records import summaries
 from analysis.records.schema import COHESIVE_LAWS, LAW_PARAMETER_KEY, PULLED_OFF
@@ -172,11 +176,24 @@ def calibrate(p, runs_dir, laws=LAWS, targets=None, tolerance=DEFAULT_TOLERANCE,
            "protocol": p["simulation.protocol"], "results": [], "failures": []}
     for c in cases:
         if c.result is not None:
+            c.result.update(constant_speed_keys(p, c.law, c.result["simulated_parameter"]))
             out["results"].append(c.result)
         else:
             out["failures"].append({"law": c.law, "target": c.target, "target_force_N": c.force_N,
                                     "reason": c.failure or "not finished in %d rounds" % max_rounds})
     return out
+
+
+def constant_speed_keys(p, law, parameter):
+    """The calibration record's constant-speed keys (analysis.records.calibration.CONSTANT_SPEED_KEYS)
+    of ``law`` at ``parameter``: the time step that keeps the pull-off within 1 % with the plane at
+    ``simulation.plate_speed_m_s``; {} for a law without a tensile peak."""
+    r = sampling.constant_speed_recommendation(p, law, parameter)
+    if r is None:
+        return {}
+    return {"constant_speed_plate_speed_m_s": r["plate_speed_m_s"], "constant_speed_tolerance": r["tolerance"],
+            "constant_speed_dt_s": r["dt_s"], "constant_speed_dt_fraction": r["dt_fraction"],
+            "constant_speed_increment_m": r["increment_m"]}
 
 
 def format_calibration(data):
@@ -189,6 +206,10 @@ def format_calibration(data):
                         r["simulated_parameter"], r["uncertainty"], r["analytic_parameter"],
                         r["simulated_force_N"], r["relative_error"], r["sensitivity_dlnF_dlnp"],
                         r["sensitivity_analytic"], len(r["runs"])))
+        if r.get("constant_speed_dt_s"):
+            lines.append("         plane at %g m/s: dt <= %.3g s (%.3g %% of dt_R) keeps the pull-off within %g %%"
+                         % (r["constant_speed_plate_speed_m_s"], r["constant_speed_dt_s"],
+                            100.0 * r["constant_speed_dt_fraction"], 100.0 * r["constant_speed_tolerance"]))
     for f in data["failures"]:
         lines.append("  %-6s %-7s FAILED: %s" % (f["law"], f["target"], f["reason"]))
     return "\n".join(lines)
