@@ -151,3 +151,25 @@ def test_bound_holds_at_its_step_and_fails_at_four_times_it(run_yade_batch, tmp_
         dt, at["relative_error"])
     assert four["relative_error"] > 0.01, "at 4 dt = %.4g s: expected error > 1e-2 (2.1e-2), got %.3g" % (
         4 * dt, four["relative_error"])
+
+
+def test_calibration_keys_and_the_report_sentence():
+    """The calibration's constant-speed keys (analysis.records.calibration.CONSTANT_SPEED_KEYS) at the
+    calibrated gamma: dt = 4.017e-8 s, 4.69 % of dt_R at 0.05 m/s; the report's bullet says them."""
+    from analysis.records.calibration import CONSTANT_SPEED_KEYS
+    from analysis.report.sections import constant_speed_lines
+    from analysis.run.calibrate import constant_speed_keys
+    p = params.load(None)
+    keys = constant_speed_keys(p, "jkr", GAMMA_CAL)
+    assert set(keys) == set(CONSTANT_SPEED_KEYS), "expected the keys %s, got %s" % (sorted(CONSTANT_SPEED_KEYS),
+                                                                                   sorted(keys))
+    want = sampling.constant_speed_recommendation(p, "jkr", GAMMA_CAL, 0.05)
+    assert keys["constant_speed_dt_s"] == want["dt_s"], "expected dt = %.6g s" % want["dt_s"]
+    assert keys["constant_speed_plate_speed_m_s"] == 0.05, "expected V = 0.05 m/s (the default plate speed)"
+    cal = {"results": [dict(law="jkr", target="F_vdW1", parameter_name="surface_energy_J_m2",
+                            simulated_parameter=GAMMA_CAL, **keys), {"law": "hertz"}]}
+    lines = constant_speed_lines(cal)
+    assert len(lines) == 1, "expected one bullet, got %s" % lines
+    assert "dt ≤ 4.02e-08 s (4.69 % of the Rayleigh step)" in lines[0], "expected dt <= 4.02e-08 s (4.69 %%): %s" % (
+        lines[0])
+    assert constant_speed_lines({"results": [{"law": "jkr"}]}) == [], "expected no bullet without the keys"

@@ -107,23 +107,25 @@ def summary(cal, convergence_summary, tolerance, seed, E, Rs, paper=True, recomm
 
 
 def constant_speed_lines(cal):
-    """One bullet per calibrated result with the calibration's constant-speed keys: the time step
-    for a DEM code that moves the plane at one speed (docs/physics.md#time-step-per-schedule)."""
-    out = []
+    """One bullet on the calibrated results with the calibration's constant-speed keys: the time
+    step for a DEM code that moves the plane at one speed (docs/physics.md#time-step-per-schedule);
+    none for a calibration without them."""
+    items = []
     for r in (cal or {}).get("results") or []:
         if not r.get("constant_speed_dt_s"):
             continue
-        out.append("- Time step with the plane at a constant speed, %s at the calibrated %s = %s %s (target %s): "
-                   "a user whose DEM code moves the plane at V = %s m/s keeps the pull-off within %s with "
-                   "**dt ≤ %s s (%s of the Rayleigh step)**, the sampling bound V·dt ≤ %s m "
-                   "(docs/physics.md#time-step-per-schedule); the recommended step above is the adaptive "
-                   "schedule's, which slows the plate near the peak." % (
-                       catalogue.LAW_DISPLAY_NAME.get(r["law"], r["law"]), _symbol(r["parameter_name"]),
-                       number(r.get("simulated_parameter")), catalogue.PARAMETER_UNIT.get(r["parameter_name"], ""),
-                       r["target"], number(r["constant_speed_plate_speed_m_s"]),
-                       percent(r["constant_speed_tolerance"]), number(r["constant_speed_dt_s"], 3),
-                       percent(r["constant_speed_dt_fraction"], 3), number(r["constant_speed_increment_m"], 3)))
-    return out
+        items.append("%s at %s = %s %s (%s, V = %s m/s): **dt ≤ %s s (%s of the Rayleigh step)**, V·dt ≤ %s m" % (
+            catalogue.LAW_DISPLAY_NAME.get(r["law"], r["law"]), _symbol(r["parameter_name"]),
+            number(r.get("simulated_parameter")), catalogue.PARAMETER_UNIT.get(r["parameter_name"], ""), r["target"],
+            number(r["constant_speed_plate_speed_m_s"]), number(r["constant_speed_dt_s"], 3),
+            percent(r["constant_speed_dt_fraction"], 3), number(r["constant_speed_increment_m"], 3)))
+    if not items:
+        return []
+    tol = percent(next(r["constant_speed_tolerance"] for r in cal["results"] if r.get("constant_speed_dt_s")))
+    return ["- Time step with the plane at a constant speed: a user whose DEM code moves the plane at V keeps the "
+            "pull-off within %s at the calibrated parameter with %s (the sampling bound, "
+            "docs/physics.md#time-step-per-schedule; the recommended step above is the adaptive schedule's, which "
+            "slows the plate near the peak)." % (tol, "; ".join(items))]
 
 
 def runs(df, runs_shown, reduced_shown):
