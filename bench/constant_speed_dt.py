@@ -9,7 +9,8 @@ JKR pull-offs (protocol pulloff, ``simulation.speed_schedule: constant``, the de
 one radius and the default final hold) at plane speeds V = 0.05 and 0.5 m/s, at the calibrated
 gamma of the default study (4.541e-3 J/m2, F_vdW,1), at 0.05 and at 1 J/m2, over time steps chosen
 by x = V dt / |delta_c| (|delta_c| EDEM's cut-off overlap); plus linear cohesion at its
-calibrated k (x = V dt / delta*).  One YADE process, no files per run.  Prints one row per run:
+calibrated k (x = V dt / delta*); one step of each case is the bound's own 1 % step.  One YADE
+process, no files per run (about a minute).  Prints one row per run:
 dt fraction, V dt, the characteristic overlap, the outcome, the measured relative error of the
 pull-off, the overlap increment at the peak over V dt (the overlap rate over V) and the bound's
 worst case W(V dt) (analysis.numerics.sampling), and per case the bound's 1 % step; writes
@@ -27,9 +28,9 @@ from yade_scripts import bootstrap  # noqa: E402
 CASES = (("jkr-cal-V0.05", "jkr", 4.541e-3, 0.05), ("jkr-cal-V0.5", "jkr", 4.541e-3, 0.5),
          ("jkr-0.05-V0.05", "jkr", 0.05, 0.05), ("jkr-0.05-V0.5", "jkr", 0.05, 0.5),
          ("jkr-1-V0.5", "jkr", 1.0, 0.5), ("linear-cal-V0.05", "linear", None, 0.05))
-#: x = V dt / overlap scale (|delta_c| for JKR, delta* for linear cohesion)
-X_GRID = (0.05, 0.1, 0.15, 0.2, 0.257, 0.3, 0.4, 0.5, 0.7, 1.0, 1.5, 2.0)
-X_QUICK = (0.1, 0.257, 1.0)
+#: x = V dt / overlap scale (|delta_c| for JKR, delta* for linear cohesion); None: the bound's 1 % step
+X_GRID = (0.05, 0.1, 0.15, 0.2, None, 0.3, 0.4, 0.5, 0.7, 1.0, 1.5, 2.0)
+X_QUICK = (0.1, None, 1.0)
 #: the issue's dt fractions at the calibrated gamma and 0.05 m/s (5.6e-6, 1.3 %, 5.9 % there)
 ISSUE_FRACTIONS = (0.02, 0.1, 0.4)
 LARGEST_FRACTION = 1.0
@@ -60,7 +61,7 @@ def measure(quick=False):
         cases.append({"case": label, "law": law, "parameter": par, "V": V, "scale_m": scale,
                       "dt_1pct_s": rec["dt_s"], "dt_1pct_fraction": rec["dt_fraction"],
                       "x_1pct": rec["increment_m"] / scale})
-        fractions = [x * scale / (V * dt_R) for x in (X_QUICK if quick else X_GRID)]
+        fractions = [rec["dt_fraction"] if x is None else x * scale / (V * dt_R) for x in (X_QUICK if quick else X_GRID)]
         if label == "jkr-cal-V0.05":
             fractions += list(ISSUE_FRACTIONS)
         key = references.law_parameter_name(law)
