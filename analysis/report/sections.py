@@ -111,6 +111,28 @@ def summary(cal, convergence_summary, tolerance, seed, E, Rs, paper=True, recomm
     return out
 
 
+def constant_speed_lines(cal):
+    """One bullet on the calibrated results with the calibration's constant-speed keys: the time
+    step for a DEM code that moves the plane at one speed (docs/physics.md#time-step-per-schedule);
+    none for a calibration without them."""
+    items = []
+    for r in (cal or {}).get("results") or []:
+        if not r.get("constant_speed_dt_s"):
+            continue
+        items.append("%s at %s = %s %s (%s, V = %s m/s): **dt ≤ %s s (%s of the Rayleigh step)**, V·dt ≤ %s m" % (
+            catalogue.LAW_DISPLAY_NAME.get(r["law"], r["law"]), _symbol(r["parameter_name"]),
+            number(r.get("simulated_parameter")), catalogue.PARAMETER_UNIT.get(r["parameter_name"], ""), r["target"],
+            number(r["constant_speed_plate_speed_m_s"]), number(r["constant_speed_dt_s"], 3),
+            percent(r["constant_speed_dt_fraction"], 3), number(r["constant_speed_increment_m"], 3)))
+    if not items:
+        return []
+    tol = percent(next(r["constant_speed_tolerance"] for r in cal["results"] if r.get("constant_speed_dt_s")))
+    return ["- Time step with the plane at a constant speed: a user whose DEM code moves the plane at V keeps the "
+            "pull-off within %s at the calibrated parameter with %s (the sampling bound, "
+            "docs/physics.md#time-step-per-schedule; the recommended step above is the adaptive schedule's, which "
+            "slows the plate near the peak)." % (tol, "; ".join(items))]
+
+
 def runs(df, runs_shown, reduced_shown):
     c = status_counts(df)
     out = ["## Runs", "",
