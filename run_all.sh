@@ -11,11 +11,76 @@
 # Every command first installs what is missing (Debian 12: YADE and the Python packages from
 # Debian's archive, so that YADE's own interpreter /usr/bin/python3 sees them too).
 # Environment: PYTHON, the interpreter (default /usr/bin/python3).
+# Relative paths you type (--params FILE, --results-dir DIR, ..., a test file) are taken against
+# the folder you type the command in; the defaults (params/default.yaml, results/) are the clone's.
 set -euo pipefail
 
+CALLER_DIR="$PWD"
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-cd "$ROOT"
+
+# from the caller's folder: a relative path made absolute (before the cd into the clone)
+absolute() {
+    case "$1" in
+        /*|'') printf '%s' "$1" ;;
+        *) printf '%s/%s' "$CALLER_DIR" "$1" ;;
+    esac
+}
+
+# the options of 'python3 -m analysis' (study, run, ...) whose value is a path
+PATH_OPTIONS=" --params --results-dir --runs-dir --out --output -o --calibration --table --list --results --runs --figures "
+
+# ARGS: the study's arguments "$@" with each path option's relative value made absolute
+# (--params FILE and --params=FILE alike)
+resolve_study_args() {
+    ARGS=()
+    local expect_path=0 arg
+    for arg in "$@"; do
+        if [ "$expect_path" = 1 ]; then
+            ARGS+=("$(absolute "$arg")"); expect_path=0
+        elif [[ "$arg" == --*=* && "$PATH_OPTIONS" == *" ${arg%%=*} "* ]]; then
+            ARGS+=("${arg%%=*}=$(absolute "${arg#*=}")")
+        else
+            ARGS+=("$arg")
+            [[ "$PATH_OPTIONS" == *" $arg "* ]] && expect_path=1
+        fi
+    done
+    return 0
+}
+
+# pytest's options whose value is a path (made absolute), and its other options that take a value
+PYTEST_PATH_OPTIONS=" --ignore --ignore-glob --deselect --junitxml --junit-xml --basetemp --rootdir --confcutdir --log-file -c "
+PYTEST_VALUE_OPTIONS=" -m -k -p -o -W -n -r --tb --dist --maxfail --durations --import-mode --capture --log-level "
+
+# ARGS: pytest's arguments "$@": the values of its path options made absolute, and an argument
+# naming a file or folder of the caller's folder (mine/test_x.py, mine/test_x.py::test_y) too;
+# any other argument (one not found there is the clone's: tests/test_x.py) passes as it is
+resolve_test_args() {
+    ARGS=()
+    local next="" arg
+    for arg in "$@"; do
+        if [ "$next" = path ]; then
+            ARGS+=("$(absolute "$arg")"); next=""
+        elif [ "$next" = value ]; then
+            ARGS+=("$arg"); next=""
+        elif [[ "$arg" == --*=* && "$PYTEST_PATH_OPTIONS" == *" ${arg%%=*} "* ]]; then
+            ARGS+=("${arg%%=*}=$(absolute "${arg#*=}")")
+        elif [[ "$arg" == -* ]]; then
+            ARGS+=("$arg")
+            if [[ "$PYTEST_PATH_OPTIONS" == *" $arg "* ]]; then next=path
+            elif [[ "$PYTEST_VALUE_OPTIONS" == *" $arg "* ]]; then next=value
+            fi
+        elif [[ "$CALLER_DIR" != "$ROOT" && -e "$CALLER_DIR/${arg%%::*}" ]]; then
+            ARGS+=("$(absolute "$arg")")
+        else
+            ARGS+=("$arg")
+        fi
+    done
+    return 0
+}
+
 PYTHON="${PYTHON:-/usr/bin/python3}"
+[[ "$PYTHON" == */* ]] && PYTHON="$(absolute "$PYTHON")"
+cd "$ROOT"
 export PYTHONPATH="$ROOT${PYTHONPATH:+:$PYTHONPATH}"
 export MPLBACKEND=Agg
 # YADE adds an active virtual environment's site-packages to Debian's interpreter: not wanted.
@@ -77,8 +142,8 @@ run_study() {
 
 case "${1:-}" in
     setup) setup ;;
-    test) shift; setup; run_tests "$@" ;;
-    test-fast) shift; setup; run_fast_tests "$@" ;;
-    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//' ;;
-    *) setup; run_study "$@" ;;
+    test) shift; resolve_test_args "$@"; setup; run_tests ${ARGS[@]+"${ARGS[@]}"} ;;
+    test-fast) shift; resolve_test_args "$@"; setup; run_fast_tests ${ARGS[@]+"${ARGS[@]}"} ;;
+    -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//' ;;
+    *) resolve_study_args "$@"; setup; run_study ${ARGS[@]+"${ARGS[@]}"} ;;
 esac

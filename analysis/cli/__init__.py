@@ -1,4 +1,5 @@
-"""Command-line interface: ``python -m analysis <subcommand> [options]``.
+"""Command-line interface: ``python -m analysis <subcommand> [options]``, or the console script
+``cohesive-dem <subcommand> [options]`` (entry point analysis.__main__.main).
 
 Every subcommand is registered here (library modules register none) and is a thin layer over a
 function of the package: ``physics_commands`` (rayleigh, reference, targets, invert, validate,
@@ -31,9 +32,9 @@ EXIT_STATUS_TEXT = (
     "shows the traceback)." % (EXIT_INPUT, EXIT_INTERNAL, DEBUG_ENV))
 
 
-def build_parser():
+def build_parser(prog=None):
     parser = argparse.ArgumentParser(
-        prog="python -m analysis",
+        prog=prog or "python -m analysis",
         description="Analysis of the two-sphere pull-off test: analytic references, targets, "
                     "inversions (cohesive-dem-calibration %s)." % __version__,
         epilog=EXIT_STATUS_TEXT)
@@ -70,10 +71,13 @@ def report_error(exc, stream=None):
     return EXIT_INTERNAL
 
 
-def main(argv=None, out=None):
+def main(argv=None, out=None, prog=None):
+    """Parse ``argv`` (sys.argv[1:]) and run the subcommand; ``prog``: the name in the usage
+    line (the console script's, else ``python -m analysis``).  Returns the exit status."""
     out = out or sys.stdout
-    parser = build_parser()
+    parser = build_parser(prog)
     args = parser.parse_args(argv)
+    args.prog = parser.prog   # for the commands a subcommand prints for the user to type next
     try:
         status = args.func(args, out)   # None, or the subcommand's own exit status (run, study)
     except Exception as exc:   # KeyboardInterrupt and SystemExit are not errors: they pass

@@ -1,4 +1,7 @@
-"""Shared pieces of the subcommands: parameter options, the user-facing error, text tables."""
+"""Shared pieces of the subcommands: parameter options, the user-facing error, text tables, and a
+file of the clone as the user can type it from where they stand."""
+import os
+
 from analysis.config import params as params_mod
 from analysis.errors import InputError
 
@@ -36,3 +39,13 @@ def print_table(rows, out):
     width = max(len(k) for k, _, _ in rows)
     for key, value, unit in rows:
         out.write("  %-*s  %-14s %s\n" % (width, key, fmt_value(value), unit))
+
+
+def as_typed_here(path):
+    """``path`` as the user can type it in the current folder: relative (``./run_all.sh``,
+    ``yade_scripts/pulloff.py``) when it lies inside that folder, else absolute: the commands a
+    subcommand prints work from any folder (the clone's files are not beside a user's folder)."""
+    rel = os.path.relpath(os.path.abspath(path), os.getcwd())
+    if rel.startswith(os.pardir):
+        return os.path.abspath(path)
+    return rel if os.sep in rel else os.path.join(os.curdir, rel)

@@ -6,8 +6,8 @@ the command copies it to ``DIR/params.yaml`` and never overwrites an existing on
 import json
 import os
 
-from analysis.cli.common import CLIError
-from analysis.paths import PARAMS_DIR
+from analysis.cli.common import CLIError, as_typed_here
+from analysis.paths import PARAMS_DIR, ROOT
 
 TEMPLATE = os.path.join(PARAMS_DIR, "templates", "powder.yaml")
 
@@ -33,9 +33,10 @@ def write_template(directory):
 def cmd_init(args, out):
     target = write_template(args.directory)
     out.write("wrote %s: replace the values marked REPLACE, then\n"
-              "  python -m analysis validate %s\n"
-              "  ./run_all.sh --params %s --results-dir %s\n"
-              % (target, target, target, os.path.join(os.path.normpath(args.directory), "results")))
+              "  %s validate %s\n"
+              "  %s --params %s --results-dir %s\n"
+              % (target, getattr(args, "prog", "python -m analysis"), target, as_typed_here(os.path.join(ROOT, "run_all.sh")), target,
+                 os.path.join(os.path.normpath(args.directory), "results")))
 
 
 def register(sub):

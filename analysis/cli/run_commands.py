@@ -12,7 +12,8 @@ import os
 import signal
 import sys
 
-from analysis.cli.common import CLIError, add_output_options, add_params_options, load_params
+from analysis.cli.common import CLIError, add_output_options, add_params_options, as_typed_here, load_params
+from analysis.paths import YADE_SCRIPTS_DIR
 
 #: Exit status of ``run`` and ``study`` when some run failed.
 EXIT_FAILED_RUNS = 1
@@ -61,7 +62,8 @@ def cmd_sweep(args, out):
         if name in counts:
             out.write("  %-24s %4d runs  %s\n" % (name, counts[name], (sw or {}).get("description", "")))
     if args.table:
-        out.write("yade-batch table: %s  (run: yade-batch %s yade_scripts/pulloff.py)\n" % (args.table, args.table))
+        out.write("yade-batch table: %s  (run: yade-batch %s %s)\n"
+                  % (args.table, args.table, as_typed_here(os.path.join(YADE_SCRIPTS_DIR, "pulloff.py"))))
 
 
 def cmd_run(args, out):
