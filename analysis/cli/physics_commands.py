@@ -176,9 +176,11 @@ def cmd_invert(args, out):
 
 def cmd_validate(args, out):
     paths = args.files or [params_mod.DEFAULT_PARAMS]
+    from analysis.config import sweep
     for path in paths:
         p = params_mod.load(path)
-        out.write("%s: valid (%d parameters, profile %s)\n" % (path, len(p), p.profile))
+        runs = sweep.expand(p)   # the sweeps' grids too (around_targets, linspace, ...): refused here, not at run time
+        out.write("%s: valid (%d parameters, profile %s, %d runs in its sweeps)\n" % (path, len(p), p.profile, len(runs)))
 
 
 def cmd_schema(args, out):

@@ -14,16 +14,25 @@ A sweep is a mapping in YAML::
 
 A grid entry is a list of values, or a mapping with any of ``values: [...]``,
 ``linspace: [start, stop, n]``, ``logspace: [start, stop, n]`` (start and stop are values, not
-exponents), whose union is taken.  Every key must be a parameter key and every run's parameter
-set is validated; a run shared by two sweeps (same overrides) is run once.  Tables are never
-written by hand: ``python -m analysis sweep`` writes them (their file format:
-analysis.records.sweep_table).
+exponents), ``around_targets: [low, high, n]``, whose union is taken.  ``around_targets`` is for
+a law parameter (``jkr.surface_energy_J_m2``, ``linear.energy_density_J_m3``,
+``dmt.surface_energy_J_m2``): n points in geometric progression from ``low`` times the smaller to
+``high`` times the larger of the analytic parameters that reach the two targets F_vdW,1 and
+F_vdW,2 (the values ``python -m analysis targets`` prints: 3 pi gamma R* = F for JKR, 4 pi gamma R*
+for DMT, linear cohesion with a preload reaching delta*), computed from the file's parameters
+with the sweep's ``set``, so a grid follows the powder's measurements without editing;
+``{around_targets: [0.5, 2.0, 5]}`` spans half the smaller to twice the larger.  Every key must
+be a parameter key and every run's parameter set is validated; a run shared by two sweeps (same
+overrides) is run once.  Tables are never written by hand: ``python -m analysis sweep`` writes
+them (their file format: analysis.records.sweep_table).
 """
 import itertools
 
 import numpy as np
 
 from analysis.config import params as params_mod
+from analysis.physics import inverse, references
+from analysis.physics.catalogue import LAW_PARAMETER_KEY
 
 SWEEP_FIELDS = ("description", "set", "grid", "figures")
 
@@ -42,17 +51,61 @@ class RunSpec:
         return {"run_id": self.run_id, "sweeps": list(self.sweeps), "overrides": dict(self.overrides)}
 
 
-def _grid_values(name, key, spec):
+GRID_FIELDS = ("values", "linspace", "logspace", "around_targets")
+
+
+def target_parameters(p, key):
+    """The analytic values of the law parameter ``key`` (a LAW_PARAMETER_KEY) that reach F_vdW,1
+    and F_vdW,2 for resolved params ``p``: a list of two floats (as ``python -m analysis targets``)."""
+    law = key.split(".")[0]
+    forces = references.target_forces(p)
+    setup = references.contact_setup(p)
+    return [inverse.parameter_for_force(law, forces[t], setup["sphere_effective_modulus_Pa"],
+                                        setup["sphere_effective_radius_m"], setup["radius_m"])[1]
+            for t in ("F_vdW1_N", "F_vdW2_N")]
+
+
+def _around_targets(name, key, triple, targets):
+    """The ``around_targets: [low, high, n]`` points of grid entry ``key`` (ParamsError, one line
+    naming the bad value, otherwise); ``targets(key)`` gives the analytic parameters."""
+    where = "sweeps.%s.grid.%s.around_targets = %r" % (name, key, triple)
+    if key not in LAW_PARAMETER_KEY.values():
+        raise params_mod.ParamsError(["%s: only for a law parameter (%s), not %s"
+                                      % (where, ", ".join(sorted(LAW_PARAMETER_KEY.values())), key)])
+    if not isinstance(triple, list) or len(triple) != 3 or any(
+            isinstance(v, bool) or not isinstance(v, (int, float)) for v in triple):
+        raise params_mod.ParamsError(["%s: expected [low, high, n], factors of the targets' analytic values"
+                                      % where])
+    low, high, n = float(triple[0]), float(triple[1]), triple[2]
+    if not (np.isfinite(low) and np.isfinite(high) and 0 < low <= high):
+        raise params_mod.ParamsError(["%s: the factors need 0 < low <= high, got low %r, high %r"
+                                      % (where, triple[0], triple[1])])
+    if isinstance(n, float) and n.is_integer():
+        n = int(n)
+    if not isinstance(n, int) or n < 1:
+        raise params_mod.ParamsError(["%s: n must be a whole number >= 1, got %r" % (where, triple[2])])
+    try:
+        values = targets(key)
+    except ValueError as exc:   # a target force of 0 N (C = 0, say) has no law parameter
+        raise params_mod.ParamsError(["%s: the targets' analytic values cannot be computed: %s" % (where, exc)])
+    return np.geomspace(low * min(values), high * max(values), n)
+
+
+def _grid_values(name, key, spec, targets=None):
+    """The values of grid entry ``key`` of sweep ``name``; ``targets(key)``: the analytic law
+    parameters of the sweep's parameters (for around_targets)."""
     if isinstance(spec, list):
         return list(spec)
     if not isinstance(spec, dict):
-        raise params_mod.ParamsError(["sweeps.%s.grid.%s = %r: give a list or {values, linspace, logspace}"
-                                      % (name, key, spec)])
-    unknown = set(spec) - {"values", "linspace", "logspace"}
+        raise params_mod.ParamsError(["sweeps.%s.grid.%s = %r: give a list or {%s}"
+                                      % (name, key, spec, ", ".join(GRID_FIELDS))])
+    unknown = set(spec) - set(GRID_FIELDS)
     if unknown:
-        raise params_mod.ParamsError(["sweeps.%s.grid.%s: unknown field(s) %s (allowed: values, linspace, logspace)"
-                                      % (name, key, ", ".join(sorted(unknown)))])
+        raise params_mod.ParamsError(["sweeps.%s.grid.%s: unknown field(s) %s (allowed: %s)"
+                                      % (name, key, ", ".join(sorted(unknown)), ", ".join(GRID_FIELDS))])
     out = list(spec.get("values", []))
+    if "around_targets" in spec:
+        out.extend(float("%.12g" % v) for v in _around_targets(name, key, spec["around_targets"], targets))
     for kind in ("linspace", "logspace"):
         if kind in spec:
             triple = spec[kind]
@@ -114,6 +167,18 @@ def _canonical_keys(resolved):
     return list(dict.fromkeys(keys))
 
 
+def _targets_of(p, fixed):
+    """``targets(key)`` for a sweep whose ``set`` is ``fixed``: the analytic law parameters of
+    ``p`` with those overrides (made once per key, on first use)."""
+    made = {}
+
+    def targets(key):
+        if key not in made:
+            made[key] = target_parameters(p.with_overrides(list(fixed.items())) if fixed else p, key)
+        return made[key]
+    return targets
+
+
 def expand(p, names=None):
     """All runs of the sweeps of resolved params ``p`` (or of the sweeps in ``names``).
 
@@ -148,7 +213,8 @@ def expand(p, names=None):
         if errors:
             continue
         try:
-            axes = [_grid_values(name, k, grid[k]) for k in keys]
+            targets = _targets_of(p, fixed)
+            axes = [_grid_values(name, k, grid[k], targets) for k in keys]
         except params_mod.ParamsError as exc:
             errors.extend("%s: %s" % (p.path, line) for line in exc.lines)
             continue

@@ -4,18 +4,18 @@
 # defaults and plausible ranges).
 #
 # What to do:
-#   1. replace every value marked REPLACE with your own measurement (keep the unit: SI);
+#   1. replace every value marked REPLACE with your own measurement (keep the unit: SI).
 #      `source:` says where a value comes from: measured (your measurement), table1 / paper
-#      `sd:` (a standard deviation) or `interval: [low, high]` gives its uncertainty, which
+#      (Lupo et al. 2019), derived (computed; say how in `note:`), assumed (your choice).
+#      `sd:` (a standard deviation) or `interval: [low, high]` gives a value's uncertainty, which
 #      `python -m analysis uncertainty` propagates to gamma and k (C, phi, eps, d_sv, A, z0, r, E);
-#      (Lupo et al. 2019), derived (computed; say how in `note:`), assumed (your choice);
 #   2. check it:              python -m analysis validate DIR/params.yaml
 #   3. see the targets and the analytic law parameters that reach them:
 #                             python -m analysis targets --params DIR/params.yaml
-#      and centre the sweeps' jkr / linear grids below on them (about x0.5 to x2);
+#      (the sweeps below are placed around them by `around_targets`: nothing to re-centre);
 #   4. run:                   ./run_all.sh --params DIR/params.yaml --results-dir DIR/results
 #
-# The example values are a limestone filler (issue 10 of this project), NOT a recommendation.
+# The example values are those of a limestone filler, NOT a recommendation: replace them.
 # A value far outside what a powder can have (a radius of 20 m meant as 20 um) is refused;
 # `allow_implausible: true` on a line of its own at the top level admits it on purpose.
 profile: mypowder
@@ -81,31 +81,35 @@ simulation:
   gravity: auto                        # auto | on | off
 
 # --- sweeps aimed at the calibration, not at the paper's figures ------------------------------
-# Centre the grids on the analytic law parameters `python -m analysis targets` prints for YOUR
-# values (the numbers below are those of the example limestone; replace them after editing).
+# The law-parameter grids are relative to the analytic values that reach the two targets (the
+# ones `python -m analysis targets` prints), so they follow your values: `{around_targets:
+# [low, high, n]}` is n points in geometric progression from low times the smaller to high times
+# the larger of the two; [1.0, 1.0, 1] is the smaller one (F_vdW,1's when it is the weaker target).
 sweeps:
   jkr_surface_energy:
     description: JKR pull-off force around the targets' analytic surface energies
     figures: [fig2a, fig3]
     set: {simulation.law: jkr, simulation.protocol: pulloff}
     grid:
-      jkr.surface_energy_J_m2: {logspace: [3.0e-3, 2.0e-2, 5]}   # targets: 6.7e-3, 8.8e-3
+      jkr.surface_energy_J_m2: {around_targets: [0.5, 2.0, 5]}
       simulation.dt_fraction: [0.05, 0.1]
   jkr_time_step:
-    description: time-step check of the JKR pull-off force at one calibrated surface energy
+    description: time-step check of the JKR pull-off force at the smaller target's analytic surface energy
     figures: [fig2b]
-    set: {simulation.law: jkr, simulation.protocol: pulloff, jkr.surface_energy_J_m2: 8.0e-3}
+    set: {simulation.law: jkr, simulation.protocol: pulloff}
     grid:
+      jkr.surface_energy_J_m2: {around_targets: [1.0, 1.0, 1]}
       simulation.dt_fraction: [0.025, 0.05, 0.1, 0.2]
   linear_energy_density:
     description: linear-cohesion pull-off force around the targets' analytic energy densities
     figures: [fig4]
     set: {simulation.law: linear, simulation.protocol: pulloff}
     grid:
-      linear.energy_density_J_m3: {logspace: [2.0e+5, 8.0e+5, 5]}   # targets: 3.8e5, 4.2e5
+      linear.energy_density_J_m3: {around_targets: [0.5, 2.0, 5]}
       simulation.dt_fraction: [0.05, 0.1]
   linear_time_step:
-    description: time-step check of the linear-cohesion pull-off force at one calibrated energy density
-    set: {simulation.law: linear, simulation.protocol: pulloff, linear.energy_density_J_m3: 4.0e+5}
+    description: time-step check of the linear-cohesion pull-off force at the smaller target's analytic energy density
+    set: {simulation.law: linear, simulation.protocol: pulloff}
     grid:
+      linear.energy_density_J_m3: {around_targets: [1.0, 1.0, 1]}
       simulation.dt_fraction: [0.025, 0.05, 0.1, 0.2]
