@@ -116,3 +116,18 @@ def test_an_unsettled_read_out_is_replaced_by_its_longer_hold_twin():
         and r["hold_s"].iloc[0] == 2e-2, "the 2e-2 s twin's settled m g = %g N expected; got %s" % (
             WEIGHT, r.to_dict("records"))
     assert set(merged[merged["x"] != 120]["hold_s"]) == {2e-3}, "the other rows keep the 2e-3 s hold"
+
+
+def test_the_report_section_words_the_verdicts_of_the_built_table():
+    from analysis.config import params as params_mod
+    from analysis.report import holes_section
+    p = params_mod.load(profile="paper_holes")
+    text = "\n".join(holes_section.section(_table(), p))
+    assert "## The paper's set-up, whole" in text, "the section's heading expected"
+    fig3 = [l for l in text.splitlines() if l.startswith("- **Fig 3")]
+    assert fig3 and "**shown**" in fig3[0] and "lie inside" in fig3[0], \
+        "Fig 3 shown, the targets inside the jump from m g to 1e-3 N expected; got %s" % fig3
+    fig2a = [l for l in text.splitlines() if l.startswith("- **Fig 2a")]
+    assert fig2a and "**not shown**" in fig2a[0], "Fig 2a not shown (3 of 7 lower) expected; got %s" % fig2a
+    assert holes_section.section(_table().assign(**{"param.simulation.protocol": "pulloff"}), p) == [], \
+        "no run of the configuration: no section expected"

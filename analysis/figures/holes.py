@@ -22,7 +22,8 @@ K_LABEL = r"cohesion energy density $k$ [J/m$^3$]"
 READOUT_LABEL = "read-out: last saved force of the hold [N]"
 STATE_STYLE = {holes_mod.JAMMED: ("tab:red", "s", "jammed against the upper plate"),
                holes_mod.HANGING: ("tab:blue", "o", "hanging (lifted off)"),
-               holes_mod.PULLED_OFF: ("tab:green", "^", "pulled off")}
+               holes_mod.PULLED_OFF: ("tab:green", "^", "pulled off"),
+               "unstable": ("0.45", "x", "stopped by the guard: a sphere left the scene")}
 OTHER_STATE = ("0.5", "x", "other outcome")
 
 

@@ -82,7 +82,7 @@ def holes_runs(df):
     dt_fraction, outcome, ``settled``, ``readout_N`` (the settled read-out, NaN otherwise),
     ``unsettled_N`` (an unsettled run's last saved force), run_id and one column per unknown key."""
     cols = ["law", "x", "dt_fraction", "outcome", "settled", "readout_N", "unsettled_N", "run_id",
-            "other_plate_contact_steps"] + [k for _, k in UNKNOWNS]
+            "other_plate_contact_steps", "outcome_reason"] + [k for _, k in UNKNOWNS]
     if df is None or not len(df):
         return pd.DataFrame(columns=cols)
     mask = ((_param(df, "simulation.protocol") == "seed")
@@ -106,6 +106,8 @@ def holes_runs(df):
         "unsettled_N": pd.to_numeric(sub.get("unsettled_readout_force_N", pd.Series(np.nan, index=sub.index)),
                                      errors="coerce").to_numpy(),
         "run_id": sub["run_id"].to_numpy(),
+        "outcome_reason": (sub["outcome_reason"] if "outcome_reason" in sub
+                           else pd.Series([""] * len(sub), index=sub.index)).fillna("").astype(str).to_numpy(),
         "other_plate_contact_steps": pd.to_numeric(sub.get("other_plate_contact_steps"),
                                                    errors="coerce").to_numpy()})
     for col in GEOMETRY_COLUMNS:
@@ -208,6 +210,15 @@ def with_long_holds(runs):
                 out.at[i, col] = t[col]
             out.at[i, "hold_s"] = t["simulation.final_hold_s"]
     return out
+
+
+#: The guard's words for a sphere that left the scene (analysis.simulation.outcomes).
+LEFT_SCENE_WORDS = "left the scene"
+
+
+def left_scene(runs):
+    """The runs the guard stopped because a sphere left the gap between the plates."""
+    return runs[(runs["outcome"] == "unstable") & runs["outcome_reason"].str.contains(LEFT_SCENE_WORDS)]
 
 
 def end_states(runs):

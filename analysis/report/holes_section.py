@@ -7,7 +7,7 @@ from analysis.physics import references
 from analysis.report.format import markdown_table, number, percent
 
 OUTCOME_WORDS = {holes.JAMMED: "jammed against the upper plate", holes.HANGING: "hanging (lifted off)",
-                 holes.PULLED_OFF: "pulled off"}
+                 holes.PULLED_OFF: "pulled off", "unstable": "stopped by the guard"}
 RUNS_WORDS = "runs: `reduced.csv`, sweep %s of params/paper_holes.yaml"
 
 
@@ -25,6 +25,8 @@ def _span(values, digits=4):
 
 def _states_lines(base):
     jk = base[base["law"] == "jkr"]
+    counts_x = jk.groupby("dt_fraction")["x"].nunique()
+    jk = jk[jk["dt_fraction"].isin(counts_x[counts_x > 2].index)]   # the grid's steps, not Fig 2b's extra ones
     rows = []
     for dt, g in sorted(jk.groupby("dt_fraction"), key=lambda t: t[0]):
         th = holes.threshold(g)
@@ -70,8 +72,8 @@ def _observation_lines(obs, weight_N, targets_N):
                   percent(a["median_change"], 3), percent(a["max_change"], 3), RUNS_WORDS % "holes_jkr_surface_energy"))
     forces = ", ".join("%s: %s N (%s)" % (percent(dt), number(f, 4), b["outcomes"].get(dt, "?"))
                        for dt, f in sorted(b["forces"].items()))
-    out.append("- **Fig 2b, \"converged at ≤ 2 %% at 170 J/m²\"**: %s. The read-out is within %s of the smallest "
-               "step's up to %s of dt_R%s. Read-outs (settled only; – unsettled): %s (%s)."
+    out.append("- **Fig 2b, \"converged at ≤ 2 %% at 170 J/m²\"** (the paper: and different above): %s. The read-out "
+               "is within %s of the smallest step's up to %s of dt_R%s. Read-outs (settled only; – unsettled): %s (%s)."
                % (_verdict(b["shown"]), percent(holes.CHANGE_TOLERANCE), percent(b["converged_dt"]),
                   "" if b["next_dt"] is None else ", and changes by %s at %s" % (percent(b["next_change"], 3),
                                                                                   percent(b["next_dt"])),
@@ -88,8 +90,15 @@ def _observation_lines(obs, weight_N, targets_N):
                   number(targets_N[0], 4), number(targets_N[1], 4), "lie" if c["targets_inside"] else "do not lie",
                   c["unsettled"], c["points"], RUNS_WORDS % "holes_jkr_surface_energy"))
     if d["shown"] is None:
-        out.append("- **Fig 4, linear cohesion**: not judged (no energy density with two settled read-outs; %s)."
-                   % (RUNS_WORDS % "holes_linear_energy_density"))
+        lin = obs["linear_runs"]
+        gone = holes.left_scene(lin)
+        out.append("- **Fig 4, linear cohesion**: not judged: no energy density has two settled read-outs. Of the %d "
+                   "runs, %d (k = %s J/m³) end with a sphere out of the scene (the guard's \"left the scene\"; inferred "
+                   "from the logs of the γ = 0 Hertz runs, where the plane's reversal from −V to +V throws the upper "
+                   "sphere off its rim at about 2V: too little cohesion to hold it), %d are still moving at the end "
+                   "of the hold (%s)."
+                   % (len(lin), len(gone), _span(list(gone["x"]), 3), int((~lin["settled"]).sum()) - len(gone),
+                      RUNS_WORDS % "holes_linear_energy_density"))
     else:
         out.append("- **Fig 4, \"linear cohesion depends on the time step, converged at ≤ 2.5 %%\"**: %s. The read-out "
                    "changes by more than %s over the time steps at %d of %d energy densities; the convergence step "
@@ -133,6 +142,7 @@ def section(df, p):
     weight_N = references.contact_setup(p)["weight_N"]
     base_runs, _, base = holes.split_variants(runs)
     obs = holes.observations(runs, targets_N)
+    obs["linear_runs"] = base_runs[base_runs["law"] == "linear"]
     sens, _ = holes.sensitivity(runs, targets_N)
     states = holes.end_states(base_runs)
     lines = ["## The paper's set-up, whole: non-adhesive holes", "",
@@ -150,6 +160,16 @@ def section(df, p):
              "### How the runs end, per time step (JKR, assumed values)", "", _mechanism(base_runs), "",
              _states_lines(base_runs), "",
              "### The paper's observations in this configuration", ""]
+    merged = holes.with_long_holds(runs)
+    replaced = merged[merged["hold_s"] > base["simulation.final_hold_s"]]
+    if len(replaced):
+        lines += ["Read-outs unsettled at the assumed %s s hold are replaced by the same run with a longer hold where "
+                  "that one settled (sweeps holes_long_hold*): %d of them, at %s; they end %s, read-outs %s N (one "
+                  "sphere's weight %s N)." % (number(base["simulation.final_hold_s"]), len(replaced),
+                                              ", ".join(sorted("%s s" % number(h) for h in set(replaced["hold_s"]))),
+                                              ", ".join("%s %d" % (OUTCOME_WORDS.get(o, o), n) for o, n in
+                                                        replaced["outcome"].value_counts().items()),
+                                              _span(list(replaced["readout_N"])), number(weight_N, 4)), ""]
     lines += _observation_lines(obs, weight_N, targets_N) + [""]
     lines += ["### Sensitivity to the unknowns", ""] + _sensitivity_lines(sens, base)
     lines += ["Regenerate: `python -m analysis study --profile paper_holes --results-dir results/paper_holes`.", ""]
