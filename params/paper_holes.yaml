@@ -17,7 +17,7 @@
 #   travel one radius, save interval 1e-5 s, e = 0.5, E = 250 MPa, final hold 2e-3 s.
 #
 #   python3 -m analysis study --profile paper_holes --results-dir results/paper_holes
-# About 30 minutes on 2 cores (the time is in the issue's note); not part of CI.
+# 857 runs, about 50 minutes on 2 cores (41.7 + 9.4 min measured, the cores partly shared); not part of CI.
 extends: default.yaml
 profile: paper_holes
 

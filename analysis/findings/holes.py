@@ -375,7 +375,9 @@ def sensitivity(runs, targets_N):
                 gamma_star, jam = predicted_threshold(gd) if law == "jkr" else (None, None)
                 rows.append({"key": key, "value": value if key else None, "law": law, "dt_fraction": float(dt),
                              "predicted_threshold_J_m2": gamma_star, "jam_overlap_m": jam,
-                             "runs": int(len(gd)), "unsettled": int((~gd["settled"]).sum()),
+                             "runs": int(len(gd)),
+                             "unsettled": int((~gd["settled"] & gd["outcome"].isin([JAMMED, HANGING])).sum()),
+                             "other": int((~gd["outcome"].isin([JAMMED, HANGING])).sum()),
                              "jammed": int((gd["outcome"] == JAMMED).sum()),
                              "hanging": int((gd["outcome"] == HANGING).sum()),
                              **threshold(gd),

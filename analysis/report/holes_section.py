@@ -117,7 +117,7 @@ def _sensitivity_lines(rows, base):
         if r["law"] != "jkr":
             continue
         what = "assumed values" if r["key"] is None else "%s = %s" % (labels[r["key"]], number(r["value"], 4))
-        table.append([what, percent(r["dt_fraction"], 3), r["runs"], r["unsettled"], r["jammed"], r["hanging"],
+        table.append([what, percent(r["dt_fraction"], 3), r["runs"], r["unsettled"], r["other"], r["jammed"], r["hanging"],
                       number(r["hanging_max"]), number(r["jammed_min"]), number(r["predicted_threshold_J_m2"], 4),
                       number(r["F200_N"], 3), number(r["F300_N"], 3),
                       "–" if not r["steep_gamma"] else "%s – %s" % (number(r["steep_gamma"][0]),
@@ -126,7 +126,7 @@ def _sensitivity_lines(rows, base):
     assumed = ", ".join("%s %s" % (labels[k], number(v, 4)) for k, v in base.items())
     return ["Each unknown swept alone around the assumed values (%s), JKR at the sensitivity time steps "
             "(sweeps holes_sens_* of params/paper_holes.yaml):" % assumed, "",
-            markdown_table(["set-up", "dt / dt_R", "runs", "unsettled", "jammed", "hanging",
+            markdown_table(["set-up", "dt / dt_R", "runs", "unsettled", "other outcomes", "jammed", "hanging",
                             "largest γ hanging below the jams", "γ from which all settled are jammed",
                             "predicted γ* [J/m²]", "F at 200 J/m² [N]", "F at 300 J/m² [N]", "steep change γ [J/m²]", "targets inside?"],
                            table), ""]
