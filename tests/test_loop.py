@@ -291,3 +291,24 @@ def test_a_pair_in_free_flight_is_unsettled_however_slow():
     c = summary.settle_check(ctx, at_rest)
     assert c["readout_acceleration_ratio"] == pytest.approx(2e-9 / 4e-7 / g, rel=1e-9) and c["readout_settled"], \
         "a change of 2e-9 m/s over 4e-7 s: ratio 5.1e-4 <= 1e-2, settled expected; got %s" % c
+
+
+def test_a_supported_sphere_vibrating_in_place_is_not_taken_for_a_fall():
+    """The velocities sampled every output interval alias a contact vibration far faster than it:
+    their change over the window is no mean acceleration.  With the upper sphere on its plate and
+    the lower one held by the pair (top_contact 1, contact 1) the acceleration test is not applied:
+    a change of 4e-6 m/s over 4e-7 s (ratio 1.02 g) stays settled when force and kinetic energy are."""
+    ctx = _constant(**{"simulation.plate_travel_m": 1e-6, "simulation.gravity": "on"})
+    g = ctx.bodies.gravity_m_s2
+    rows = []
+    for i in range(5):
+        r = list(_timed_hold_row(i * 1e-7, -1e-7, 2e-6 if i == 0 else -2e-6, 0.0))
+        r[schema.LOG_INDEX["contact"]], r[schema.LOG_INDEX["top_contact"]] = 1, 1
+        rows.append(tuple(r))
+    c = summary.settle_check(ctx, rows)
+    assert c["readout_acceleration_ratio"] == pytest.approx(4e-6 / 4e-7 / g, rel=1e-9) and c["readout_settled"], \
+        "supported: ratio %.3g reported, settled expected; got %s" % (4e-6 / 4e-7 / g, c)
+    free = [tuple(list(r[:schema.LOG_INDEX["top_contact"]]) + [0] + list(r[schema.LOG_INDEX["top_contact"] + 1:]))
+            for r in rows]
+    c = summary.settle_check(ctx, free)
+    assert not c["readout_settled"], "the same velocities with no plate contact: a fall, unsettled expected; got %s" % c

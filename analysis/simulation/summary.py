@@ -80,6 +80,16 @@ class RunResult:
 _PHASE, _TOTAL = LOG_INDEX["phase"], LOG_INDEX["normal_force_N"]
 _VU, _VL = LOG_INDEX["upper_velocity_m_s"], LOG_INDEX["lower_velocity_m_s"]
 _TIME = LOG_INDEX["time_s"]
+_CONTACT, _TOP_ON, _BOT_ON = LOG_INDEX["contact"], LOG_INDEX["top_contact"], LOG_INDEX["bottom_contact"]
+
+
+def _unsupported(row):
+    """Whether a sphere of the logged row touches no plate, directly or through the other sphere
+    (the log has each sphere's contact with its own plate and the sphere-sphere contact): with
+    gravity on it is in free fall."""
+    if row[_CONTACT]:
+        return not (row[_TOP_ON] or row[_BOT_ON])
+    return not (row[_TOP_ON] and row[_BOT_ON])
 
 #: The settle check's fields, None where it does not apply (not the constant schedule, unstable).
 SETTLE_FIELDS = ("readout_settled", "readout_settle_samples", "readout_force_change", "readout_kinetic_energy_J",
@@ -96,10 +106,12 @@ def settle_check(ctx, hold_rows):
     - the kinetic energy: the largest 1/2 m (v_u^2 + v_l^2) over them (a held sphere has v = 0:
       the plate is at rest in the hold), at most ``simulation.settle_kinetic_energy_ratio`` x
       1/2 m V^2, V the plate speed;
-    - the acceleration: the larger over the two spheres of |v(last) - v(first)| / (t(last) -
-      t(first)), at most ``simulation.settle_acceleration_ratio`` x g (with gravity on): a pair in
-      free flight near the top of its path is slow, and its force is a constant 0, but it falls
-      at g.
+    - the acceleration, when a row of the window has a sphere that touches no plate (directly or
+      through the other sphere): the larger over the two spheres of |v(last) - v(first)| /
+      (t(last) - t(first)), at most ``simulation.settle_acceleration_ratio`` x g (with gravity on).
+      A pair in free flight near the top of its path is slow, and its force a constant 0, but it
+      falls at g; a supported sphere that vibrates in place is not tested (its sampled velocities
+      alias a vibration much faster than the output interval).
 
     Returns the SETTLE_FIELDS; fewer than two rows cannot show a constant force: unsettled."""
     p = ctx.params
@@ -120,11 +132,12 @@ def settle_check(ctx, hold_rows):
     accel = max(abs(window[-1][_VU] - window[0][_VU]), abs(window[-1][_VL] - window[0][_VL])) / span \
         if span > 0.0 else 0.0
     a_ratio = None if g <= 0.0 else accel / g
+    falling = a_ratio is not None and any(_unsupported(r) for r in window) and \
+        a_ratio > p["simulation.settle_acceleration_ratio"]
     out.update(readout_force_change=change, readout_kinetic_energy_J=ke, readout_kinetic_energy_ratio=ratio,
                readout_acceleration_ratio=a_ratio,
                readout_settled=bool(change <= p["simulation.settle_force_change"]
-                                    and ratio <= p["simulation.settle_kinetic_energy_ratio"]
-                                    and (a_ratio is None or a_ratio <= p["simulation.settle_acceleration_ratio"])))
+                                    and ratio <= p["simulation.settle_kinetic_energy_ratio"] and not falling))
     return out
 
 
