@@ -51,15 +51,15 @@ def _dt_colors(dts):
 
 def _series(ax, runs, x_col, group_col, colors, labels, floor):
     """Settled read-outs joined per group (filled), unsettled ones hollow at their last force."""
+    base_hold = pd.to_numeric(runs["hold_s"], errors="coerce").min() if "hold_s" in runs else None
     for g in sorted(runs[group_col].dropna().unique()):
         s = runs[runs[group_col] == g].sort_values(x_col)
         ok = s[s["settled"]]
         # NaN at the unsettled points: the line breaks there instead of bridging them
         y = np.where(s["settled"].to_numpy(bool), np.maximum(s["readout_N"].to_numpy(float), floor), np.nan)
         ax.plot(s[x_col], y, "o-", color=colors[g], ms=4.5, lw=1.0, label=labels(g))
-        if "hold_s" in s and len(ok):
-            hold = pd.to_numeric(ok["hold_s"], errors="coerce")
-            longer = ok[hold > hold.min()] if hold.notna().any() else ok.iloc[:0]
+        if base_hold is not None and len(ok):
+            longer = ok[pd.to_numeric(ok["hold_s"], errors="coerce") > base_hold]
             if len(longer):
                 ax.plot(longer[x_col], np.maximum(longer["readout_N"], floor), "D", mfc="none", mec="k", ms=7)
         bad = s[~s["settled"]]
