@@ -12,6 +12,7 @@ import math
 from analysis.errors import InputValueError
 from analysis.findings.uncertainty import study_preload_overlap
 from analysis.physics import contact, dmt, inverse, linear_cohesion, references
+from analysis.records.calibration import CONSTANT_SPEED_KEYS
 
 CODES = ("edem", "lammps", "liggghts", "yade")
 #: LIGGGHTS's ``cohesion sjkr`` area, the intersection circle of two equal spheres, is pi R delta
@@ -38,13 +39,23 @@ def _dmt_wall_plane(x, ctx):
     return inverse.dmt_surface_energy_for_force(ctx["plate_force_N"], ctx["R"])
 
 
+def _sjkr_pulloff(k, ctx):
+    """The most tensile force [N] of Hertz + sjkr's k pi (R delta - delta^2/4) (two equal spheres)."""
+    E, Rs, R = ctx["E_eff"], ctx["R_eff"], ctx["R"]
+    delta = 0.0
+    for _ in range(50):   # dF/d delta = 0: sqrt(delta) = k pi (R - delta/2) / (2 E* sqrt(R*)), delta << R
+        delta = (k * math.pi * (R - delta / 2.0) / (2.0 * E * math.sqrt(Rs))) ** 2
+    return k * math.pi * (R * delta - delta ** 2 / 4.0) - 4.0 / 3.0 * E * math.sqrt(Rs) * delta ** 1.5
+
+
 def _sjkr(x, ctx):
-    return SJKR_AREA_RATIO * x
-
-
-def _sjkr2_wall(x, ctx):
-    """sjkr2 on a wall: 2 pi delta (2 R*) with R* = R is twice eq (10)'s pi (2 R delta)."""
-    return x / 2.0
+    """sjkr's k with our pull-off: SJKR_AREA_RATIO x ours to first order in delta/R, then the
+    delta^2/4 of the intersection circle corrected (the pull-off scales as k^3)."""
+    target = -linear_cohesion.LinearCohesionCurve(x, ctx["E_eff"], ctx["R_eff"], ctx["R"]).force_minimum
+    k = SJKR_AREA_RATIO * x
+    for _ in range(20):
+        k *= (target / _sjkr_pulloff(k, ctx)) ** (1.0 / 3.0)
+    return k
 
 
 def _entry(model, parameter, unit, sphere, wall, convention):
@@ -77,13 +88,15 @@ CONVENTIONS = {
     },
     "liggghts": {
         "jkr": [],
-        "linear": [_entry("pair_style gran ... cohesion sjkr2", "cohesionEnergyDensity", "J/m3", _same, _sjkr2_wall,
-                          "A = 2 pi delta (2R*): eq (10) for two equal spheres (R* = R/2); on a wall (R* = R) "
-                          "twice eq (10)'s area, so half the k"),
+        "linear": [_entry("pair_style gran ... cohesion sjkr2", "cohesionEnergyDensity", "J/m3", _same, _same,
+                          "A = 2 pi delta (2R*): eq (10) for two equal spheres (R* = R/2); on a wall LIGGGHTS 3.8 "
+                          "gives eq (10)'s pi (2 R delta) too (measured by export --verify: the documented "
+                          "R* = R would be twice that), so the plate k as it is"),
                    _entry("pair_style gran ... cohesion sjkr", "cohesionEnergyDensity", "J/m3", _sjkr, None,
-                          "A = the sphere-sphere intersection circle, pi R delta for equal spheres to first "
-                          "order: half eq (10)'s area, so twice the k (agrees with eq (10) for no other "
-                          "radius ratio); wall area not documented: check before use")],
+                          "A = the sphere-sphere intersection circle, pi (R delta - delta^2/4) for equal spheres: "
+                          "half eq (10)'s area to first order, so about twice the k (the delta^2 term corrected "
+                          "at the pull-off; agrees with eq (10) for no other radius ratio); wall area not "
+                          "documented: no wall value")],
         "dmt": [],
     },
     "yade": {
@@ -148,7 +161,8 @@ def warnings_for(p, law, value, ctx, material_modulus_Pa=None):
 
 def export_rows(calibration, p, code, material_modulus_Pa=None):
     """One row per calibrated (law, target) and code entry: code, law, target, model, parameter,
-    value, unit, wall_value, convention, warnings, ours (our value)."""
+    value, unit, wall_value, convention, warnings, ours (our value), target_force_N,
+    wall_target_force_N (the plate's) and the result's constant_speed_* keys."""
     if code not in CODES:
         raise InputValueError("unknown code %r (choose %s)" % (code, ", ".join(CODES)))
     if material_modulus_Pa is not None and not (math.isfinite(material_modulus_Pa) and material_modulus_Pa > 0):
@@ -164,12 +178,14 @@ def export_rows(calibration, p, code, material_modulus_Pa=None):
             rows.append({"code": code, "law": law, "target": r["target"], "model": None, "ours": value,
                          "warnings": ["%s has no built-in %s law" % (code, law)]})
             continue
+        speed = {k: r[k] for k in CONSTANT_SPEED_KEYS if k in r}
         for e in entries:
-            rows.append({"code": code, "law": law, "target": r["target"], "model": e["model"],
-                         "parameter": e["parameter"], "unit": e["unit"], "ours": value,
-                         "value": e["sphere"](value, ctx),
-                         "wall_value": None if e["wall"] is None else e["wall"](ctx["plate_value"], ctx),
-                         "convention": e["convention"], "warnings": warn})
+            rows.append(dict({"code": code, "law": law, "target": r["target"], "model": e["model"],
+                              "parameter": e["parameter"], "unit": e["unit"], "ours": value,
+                              "value": e["sphere"](value, ctx),
+                              "wall_value": None if e["wall"] is None else e["wall"](ctx["plate_value"], ctx),
+                              "convention": e["convention"], "warnings": warn, "target_force_N": r["target_force_N"],
+                              "wall_target_force_N": ctx["plate_force_N"]}, **speed))
     return rows
 
 
