@@ -56,11 +56,12 @@ def test_edem_surface_energy_is_not_doubled():
 
 def test_liggghts_sjkr2_and_sjkr_areas():
     rows = {r["model"].split()[-1]: r for r in rows_for("liggghts", "linear")}
-    # sjkr2: A = 2 pi delta (2R*) = pi (2 R delta) for equal spheres; on a wall R* = R: twice the area
+    # sjkr2: A = 2 pi delta (2R*) = pi (2 R delta) for equal spheres; on a wall LIGGGHTS 3.8 gives eq (10)'s area
+    # too (measured in tests/test_export_peers.py), so the plate k
     assert rows["sjkr2"]["value"] == pytest.approx(K, rel=1e-12)
-    assert rows["sjkr2"]["wall_value"] == pytest.approx(K_PLATE / 2.0, rel=1e-9)
+    assert rows["sjkr2"]["wall_value"] == pytest.approx(K_PLATE, rel=1e-9)
     # sjkr: the intersection circle pi (R delta - delta^2/4) ~ pi R delta for equal spheres: twice the k
-    assert rows["sjkr"]["value"] == pytest.approx(2.0 * K, rel=1e-12)
+    assert rows["sjkr"]["value"] == pytest.approx(2.0 * K, rel=1e-3)   # delta^2 term: a little above 2K
     assert all(r["parameter"] == "cohesionEnergyDensity" for r in rows.values())
 
 

@@ -105,6 +105,27 @@ def cmd_export(args, out):
     out.write("Calibration %s, parameters %s\n" % (path, p.path))
     for line in export_mod.format_rows(rows):
         out.write(line + "\n")
+    _print_blocks(rows, p, args.verify, out)
+
+
+def _print_blocks(rows, p, verify, out):
+    """LAMMPS / LIGGGHTS: the blocks to paste and, with --verify, their pull-offs in the code itself."""
+    from analysis.report import peers
+    code = rows[0]["code"] if rows else None
+    if verify and code not in peers.EXECUTABLES:
+        raise CLIError("--verify runs LAMMPS or LIGGGHTS: use --code lammps or --code liggghts")
+    if code not in peers.EXECUTABLES:
+        return
+    if verify and peers.executable(code) is None:
+        raise CLIError(peers.install_hint(code))
+    for row in filter(peers.supported, rows):
+        out.write("\n%s block (%s, %s), paste as is:\n" % (code.upper(), row["law"], row["target"]))
+        for line in peers.block(row, p):
+            out.write(line + "\n")
+        if verify:
+            for v in peers.verify(row, p):
+                out.write("verify %s: %s %s pull-off %.8g N, target %.8g N, relative difference %+.2e\n" % (
+                    code.upper(), row["law"], v["scene"], v["force_N"], v["target_N"], v["relative"]))
 
 
 def register(sub):
@@ -131,4 +152,7 @@ def register(sub):
     p.add_argument("--material-modulus", type=float, metavar="E_PA",
                    help="the material's real Young's modulus, to warn about a softened E")
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
+    p.add_argument("--verify", action="store_true",
+                   help="LAMMPS / LIGGGHTS: run each block in the code on the two-sphere and sphere-wall pull-off "
+                        "and print its force against the target (exit 2 when the code is not installed)")
     p.set_defaults(func=cmd_export)
