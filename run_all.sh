@@ -88,6 +88,8 @@ unset VIRTUAL_ENV
 
 DEBIAN_PACKAGES=(yade python3-numpy python3-yaml python3-pandas python3-matplotlib python3-scipy python3-markdown
                  python3-pytest python3-pytest-xdist python3-distributed)
+#: The other DEM codes that 'export --verify' runs (opt-in: setup --with-peers; about 30 s + 70 s).
+PEER_PACKAGES=(lammps liggghts)
 
 missing_packages() {
     local missing=()
@@ -102,11 +104,16 @@ missing_packages() {
             missing+=("$pkg")
         fi
     done
+    if [ -n "${WITH_PEERS:-}" ]; then
+        command -v lmp >/dev/null 2>&1 || missing+=(lammps)
+        command -v liggghts >/dev/null 2>&1 || missing+=(liggghts)
+    fi
     echo "${missing[@]:-}"
 }
 
 setup() {
     local missing
+    if [ "${1:-}" = "--with-peers" ]; then WITH_PEERS=1; DEBIAN_PACKAGES+=("${PEER_PACKAGES[@]}"); fi
     missing="$(missing_packages)"
     [ -z "$missing" ] && return 0
     if [ "$(id -u)" -ne 0 ]; then
@@ -141,7 +148,7 @@ run_study() {
 }
 
 case "${1:-}" in
-    setup) setup ;;
+    setup) shift; setup "$@" ;;
     test) shift; resolve_test_args "$@"; setup; run_tests ${ARGS[@]+"${ARGS[@]}"} ;;
     test-fast) shift; resolve_test_args "$@"; setup; run_fast_tests ${ARGS[@]+"${ARGS[@]}"} ;;
     -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//' ;;
