@@ -294,19 +294,41 @@ def fig2b(df, out_dir, params=None, gamma=PAPER_FIG2B_GAMMA, tolerance=1e-2, nam
     return skip(name, why) if fig is None else save(fig, out_dir, name)
 
 
+def fig3_time_steps(df, params=None, dt_fraction=PAPER_FIG3_DT_FRACTION):
+    """{protocol: the dt fraction :func:`fig3` draws}: per protocol, the fraction run nearest
+    ``dt_fraction`` (the paper's 2 %) among the usable JKR runs; {} when there are none.  The
+    report names these in Fig 3's heading and caption."""
+    runs = _main_jkr_runs(df, params)
+    if runs is None:
+        return {}
+    good, protos = runs[0], runs[-1]
+    return {proto: nearest(good[good["protocol"] == proto]["dt_fraction"], dt_fraction) for proto in protos}
+
+
+def fig3_step_words(steps):
+    """The time step(s) drawn as words: '2.5 % of the Rayleigh step', or per protocol when they differ."""
+    unit = "of the Rayleigh step"
+    values = sorted(set(steps.values()))
+    if len(values) == 1:
+        return "%s %s" % (percent_label(values[0]), unit)
+    return "%s %s" % (", ".join("%s (%s)" % (percent_label(d), proto) for proto, d in steps.items()), unit)
+
+
 @styled
 def fig3(df, out_dir, params=None, dt_fraction=PAPER_FIG3_DT_FRACTION, name="fig3"):
-    """JKR at dt = 2 % of dt_R (or the nearest dt run): pull-off force against surface energy
-    with the targets F_vdW,1 and F_vdW,2; one panel per protocol."""
+    """JKR at dt = 2 % of dt_R (or the nearest dt run, named in the title): pull-off force against
+    surface energy with the targets F_vdW,1 and F_vdW,2; one panel per protocol."""
     runs = _main_jkr_runs(df, params)
     if runs is None:
         return skip(name, "no usable JKR runs")
     good, n_out, _, p, E, R, protos = runs
-    fig, axes = panels(len(protos), "JKR pull-off force against surface energy at the paper's time step, "
-                       "with the target forces (cf. the paper's Fig. 3)")
+    steps = fig3_time_steps(df, params, dt_fraction)
+    paper_words = (" (cf. the paper's Fig. 3, at %s)" % percent_label(dt_fraction)) if is_paper_material(p) else ""
+    fig, axes = panels(len(protos), "JKR pull-off force against surface energy at %s, with the target forces%s"
+                       % (fig3_step_words(steps), paper_words))
     for ax, proto in zip(axes, protos):
         sub = good[good["protocol"] == proto]
-        d = nearest(sub["dt_fraction"], dt_fraction)
+        d = steps[proto]
         sub = sub[np.isclose(sub["dt_fraction"], d, rtol=1e-9)]
         ys = _series_by_dt(ax, sub)
         ys += _jkr_analytic(ax, sub["parameter"], E, R)

@@ -140,19 +140,25 @@ def parameter_grid(values):
 
 
 def _short_number(v, _pos=None):
-    """A compact tick label: 0.02, 5, 2e+05."""
-    return ("%g" % v) if 1e-3 <= abs(v) < 1e4 else ("%.2g" % v)
+    """A compact tick label: 0.02, 5, 2e+05, 3.25e-07."""
+    return ("%g" % v) if 1e-3 <= abs(v) < 1e4 else ("%.3g" % v)
 
 
 def _label_short_log_axis(axis, lim):
     """On a log axis of less than ~one and a half decades (which would label one tick or none),
-    label the 1-2-5 values instead (1-2-3-5-7, then finer, if that gives fewer than three)."""
+    label the 1-2-5 values instead (1-2-3-5-7, then finer, if that gives fewer than three); on
+    an axis too short for any of these (4.1e-7 to 4.3e-7) the evenly spaced values of a linear axis."""
     lo, hi = min(lim), max(lim)
     for mantissas in ((1, 2, 5), (1, 2, 3, 5, 7), (1, 1.5, 2, 3, 4, 5, 6, 8)):
         ticks = [m * 10.0 ** e for e in range(int(math.floor(math.log10(lo))), int(math.ceil(math.log10(hi))) + 1)
                  for m in mantissas if lo <= m * 10.0 ** e <= hi]
         if len(ticks) >= 3:
             break
+    for nbins in (4, 6, 9):
+        if len(ticks) >= 3:
+            break
+        linear = matplotlib.ticker.MaxNLocator(nbins=nbins, steps=[1, 2, 2.5, 5, 10]).tick_values(lo, hi)
+        ticks = [t for t in linear if lo <= t <= hi]
     axis.set_major_locator(matplotlib.ticker.FixedLocator(ticks))
     axis.set_major_formatter(matplotlib.ticker.FuncFormatter(_short_number))
     axis.set_minor_locator(matplotlib.ticker.NullLocator())

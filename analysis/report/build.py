@@ -15,6 +15,9 @@ import pandas as pd
 
 from analysis.config import params as params_mod
 from analysis.findings import convergence as conv_mod
+from analysis.figures import PAPER_SUFFIX
+from analysis.figures.paper import fig3_step_words, fig3_time_steps
+from analysis.findings.ablation import split_conditions
 from analysis.findings.seed import seed_analysis
 from analysis.findings.selection import fig2b_choice
 from analysis.findings.strain import small_strain_census, strain_of_runs
@@ -107,8 +110,10 @@ def build_markdown(results_dir, reduced_df, calibration, convergence, figures, p
     notes = {}
     if (figures or {}).get("force_overlap"):
         notes["force_overlap"] = sections.strain_note(strain_of_runs(df, runs_dir, p), small_strain_census(df, p))
+    captions, headings = _fig3_words(df, p, paper, figures or {})
+    captions["fig2b"] = _fig2b_caption(df, paper)
     md += sections.figures(figures or {}, results_dir, reduced_shown, cal_shown, runs_shown, notes, paper,
-                           {"fig2b": _fig2b_caption(df, paper)})
+                           captions, headings)
     md += sections.extra(extra_sections)
     md += sections.reproduce(results_dir, reduced_shown, runs_shown, cal_shown, fig_dir_shown, tolerance, popt)
     return "\n".join(md)
@@ -123,6 +128,20 @@ def _material_sections(df, p, E, Rs, table, summary, seed, params, paper, comman
     if not seed.get("runs"):
         return []
     return ["## The `seed` protocol", ""] + seed_section.seed_protocol(seed, material.particle_phrase(p))
+
+
+def _fig3_words(df, p, paper, figures):
+    """({name: caption}, {name: heading}) of Fig 3 (and of fig3_paper) at the time step it draws:
+    the run nearest the paper's 2 % in the same runs as analysis.figures.make_all_figures gives it."""
+    captions, headings = {}, {}
+    if df is None or not len(df):
+        return captions, headings
+    clean, under_paper = split_conditions(df)
+    for name, runs in (("fig3", clean), ("fig3" + PAPER_SUFFIX, under_paper)):
+        steps = fig3_time_steps(runs, p) if name in figures and runs is not None and len(runs) else {}
+        if steps:
+            headings[name], captions[name] = sections.fig3_heading_and_caption(name, fig3_step_words(steps), paper)
+    return captions, headings
 
 
 def _fig2b_caption(df, paper):

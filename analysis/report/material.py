@@ -2,9 +2,10 @@
 material and particle values, :func:`analysis.findings.paper.is_paper_material`) get the
 comparison with the paper; any other powder gets its own words ("the particle (R = 10 µm)") and
 none of the paper's.  Also the recommended time step for this material: the convergence verdict of
-the user's own dt sweep (analysis.findings.convergence) capped by the stability limit (the stability
-map of the results folder when there is one, else the runs' linearised limit at the preload,
-analysis.numerics.stability, as the runs' summaries record it).
+the user's own dt sweep (analysis.findings.convergence) capped by this material's stability limit
+(the stability map of the results folder where it has an entry at the material's own values, else
+the runs' linearised limit at the preload, analysis.numerics.stability, as the runs' summaries
+record it; the map's other lines vary E, R, gamma or k over fixed ranges: not this material).
 """
 import math
 import os
@@ -33,18 +34,39 @@ def particle_phrase(p):
     return "one particle (R = %s µm)" % number(1e6 * float(p["particle.radius_m"]), 4)
 
 
-def _map_limit(results_dir, law):
-    """The smallest measured stable dt fraction of ``law`` in the folder's stability map, over the
-    entries within small-strain theory (the largest stable step of each bracket); None without a map."""
+#: The stability map's line at the parameter file's own values: every line of
+#: yade_scripts/stability_map.py keeps the other values of the file it is given (the study gives
+#: it the folder's), the plate-speed line varies only the speed ratio, so its entry at the file's
+#: own speed ratio is this material's (JKR, at the file's starting surface energy); the other
+#: lines vary E, R, gamma or k over ranges that are the same for every material.
+OWN_MAP_LINE = "plate speed"
+SPEED_RATIO_COLUMN = "param.simulation.fast_speed_ratio"
+
+
+def _own_speed_ratio(df):
+    """The runs' fast_speed_ratio when they share one (None otherwise, or without the column)."""
+    if df is None or not len(df) or SPEED_RATIO_COLUMN not in df:
+        return None
+    v = pd.to_numeric(df[SPEED_RATIO_COLUMN], errors="coerce").dropna().unique()
+    return float(v[0]) if len(v) == 1 else None
+
+
+def _map_limit(results_dir, law, df=None):
+    """The largest stable dt fraction of ``law`` measured by the folder's stability map at this
+    material's own values (:data:`OWN_MAP_LINE` at the runs' speed ratio, bracketed, within
+    small-strain theory); None without a map or without such an entry (the map's worst line is
+    not this material's)."""
     path = os.path.join(results_dir or "", STABILITY_MAP_CSV)
-    if not results_dir or not os.path.isfile(path):
+    ratio = _own_speed_ratio(df)
+    if not results_dir or ratio is None or not os.path.isfile(path):
         return None
     try:
         limits = measured_limits(read_map(path))
     except (OSError, KeyError, ValueError):
         return None
     values = [x["stable_max_dtf"] for x in limits
-              if x["law"] == law and not x["outside_theory"] and x["status"] == "bracketed" and x["stable_max_dtf"]]
+              if x["map"] == OWN_MAP_LINE and x["law"] == law and math.isclose(float(x["axis_value"]), ratio)
+              and not x["outside_theory"] and x["status"] == "bracketed" and x["stable_max_dtf"]]
     return min(values) if values else None
 
 
@@ -60,13 +82,17 @@ def _linearised_limit(df, law):
 
 
 def stability_limit(results_dir, df, law):
-    """(dt fraction, source in words) of the stability limit of ``law``; (None, None) if unknown."""
-    m = _map_limit(results_dir, law)
+    """(dt fraction, source in words) of the stability limit of ``law`` for this material; (None,
+    None) if unknown.  The folder's stability map gives it where it has an entry at the material's
+    own values, else the runs' own linearised limit (the map's other lines are other materials)."""
+    m = _map_limit(results_dir, law, df)
     if m is not None:
-        return m, "the largest stable step of the stability map of this folder"
+        return m, ("measured by the stability map of this folder at this parameter file's own values: its %s "
+                   "line at the runs' speed ratio %s" % (OWN_MAP_LINE, number(_own_speed_ratio(df))))
     lin = _linearised_limit(df, law)
     if lin is not None:
-        return lin, "the linearised limit at the preload, analysis.numerics.stability"
+        return lin, ("the linearised limit at the preload of this material's runs, analysis.numerics.stability; "
+                     "the stability section compares it with measured limits")
     return None, None
 
 

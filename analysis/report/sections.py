@@ -13,6 +13,7 @@ import pandas as pd
 from analysis.config import params as params_mod
 from analysis.findings import convergence as conv_mod
 from analysis.figures import CAPTIONS
+from analysis.findings.paper import PAPER_FIG3_DT_FRACTION
 from analysis.findings.strain import SMALL_STRAIN_RATIO
 from analysis.physics import catalogue
 from analysis.physics import inverse
@@ -382,10 +383,31 @@ def own_title(text):
     return _PAPER_REFERENCE.sub("", text).replace(" ()", "").replace(" , ", ", ").strip()
 
 
-def figures(figure_paths, results_dir, reduced_shown, cal_shown, runs_shown, notes=None, paper=True, captions=None):
-    """Each figure (``{name: [png, pdf]}``) as an image relative to ``results_dir``, with its
-    caption (``captions`` {name: text} first, else analysis.figures.CAPTIONS; without the paper's
-    figure numbers for another material), the lines of ``notes`` ({name: [Markdown lines]}) and the
+#: Fig 3's heading and the words of its caption that state its time step (the caption's other
+#: words are analysis.figures.CAPTIONS'): the step is the one drawn, not the paper's 2 %.
+FIG3_HEADING = "JKR at %s, with the targets (paper's Fig. 3)"
+FIG3_CAPTION_STEP = "at a time step of 2 % of the Rayleigh step"
+
+
+def fig3_heading_and_caption(name, step_words, paper=True, paper_step=PAPER_FIG3_DT_FRACTION):
+    """(heading, caption) of Fig 3 (``name``: fig3 or fig3_paper) at the time step it draws,
+    ``step_words`` (analysis.figures.paper.fig3_step_words: '2.5 % of the Rayleigh step'); for the
+    paper's material, where the step drawn is not the paper's, the heading says it is the nearest run."""
+    heading = FIG3_HEADING % step_words
+    if paper and not step_words.startswith(percent(paper_step) + " "):
+        heading += ", the step run nearest the paper's %s" % percent(paper_step)
+    if name.endswith("_paper"):
+        heading += ", under the paper's conditions"
+    caption = CAPTIONS.get(name, CAPTIONS["fig3"]).replace(FIG3_CAPTION_STEP, "at a time step of " + step_words)
+    return heading, caption
+
+
+def figures(figure_paths, results_dir, reduced_shown, cal_shown, runs_shown, notes=None, paper=True, captions=None,
+            headings=None):
+    """Each figure (``{name: [png, pdf]}``) as an image relative to ``results_dir``, under its
+    heading (``headings`` {name: text} first, else :data:`FIGURE_TITLES`), with its caption
+    (``captions`` {name: text} first, else analysis.figures.CAPTIONS; without the paper's figure
+    numbers for another material), the lines of ``notes`` ({name: [Markdown lines]}) and the
     command that redraws it."""
     out = ["## Figures", ""]
     if not figure_paths:
@@ -393,7 +415,7 @@ def figures(figure_paths, results_dir, reduced_shown, cal_shown, runs_shown, not
     fig_dirs = [os.path.dirname(p[0]) for p in figure_paths.values() if p]
     fig_dir_shown = command_path(fig_dirs[0]) if fig_dirs else "results/figures"
     for name, paths in figure_paths.items():
-        heading = FIGURE_TITLES.get(name, name)
+        heading = (headings or {}).get(name) or FIGURE_TITLES.get(name, name)
         out += ["### %s" % (heading if paper else own_title(heading)), ""]
         png = [p for p in paths or [] if p.endswith(".png")]
         if not png:

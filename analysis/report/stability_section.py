@@ -55,6 +55,16 @@ def _error_paragraph(rows):
                _num(_median(lin_err) if lin_err else None), n_other))
 
 
+WHOSE_PARAGRAPH = (
+    "Whose map: each line varies one value over a range that is the same for every material (the axis "
+    "values of the table) and keeps every other value of the parameter file the map was run with (the "
+    "study gives it its own, `--params`). Only the plate-speed line at the file's speed ratio is this "
+    "material's own point (JKR, at the file's starting surface energy); the other rows are other "
+    "materials, and the smallest limit of the table is not this material's. The Summary's recommended "
+    "time step takes its stability limit from that point, and where a law has none here (linear "
+    "cohesion) from the linearised limit of its own runs.")
+
+
 RAYLEIGH_PARAGRAPH = (
     "The Rayleigh step is not the stability limit of this scene. What limits the explicit leapfrog is "
     "the stiffest state of the free sphere, at the preload: omega = sqrt((k_ss + k_plate) / m) from "
@@ -103,7 +113,7 @@ def markdown(rows, limits, figure_name=None):
 
     ``rows``: the map's runs (dicts with analysis.findings.stability.MAP_COLUMNS); ``limits``:
     their measured_limits; ``figure_name``: the map figure's file name beside the fragment."""
-    paragraphs = [TITLE, _counts_paragraph(rows), _error_paragraph(rows), RAYLEIGH_PARAGRAPH,
+    paragraphs = [TITLE, _counts_paragraph(rows), WHOSE_PARAGRAPH, _error_paragraph(rows), RAYLEIGH_PARAGRAPH,
                   _ratio_paragraph(limits), _limits_table(limits),
                   "Time steps as fractions of the Rayleigh step. *all-stable*: no instability up to the "
                   "largest fraction tried; *outside theory*: the preload overlap exceeds %.0f %% of the radius "
