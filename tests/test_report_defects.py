@@ -185,3 +185,7 @@ def test_uncertainty_x_labels_do_not_overlap(monkeypatch, tmp_path):
         rbox = right.xaxis.get_tightbbox(renderer)
         assert not lbox.overlaps(rbox), "the x labels of neighbouring panels %r and %r overlap (%s, %s)" % (
             left.get_title(), right.get_title(), lbox, rbox)
+    for upper, lower in ((axes[0], axes[2]), (axes[1], axes[3])):
+        xbox, tbox = upper.xaxis.get_tightbbox(renderer), lower.title.get_window_extent(renderer)
+        assert not xbox.overlaps(tbox), "the x label of %r runs into the title of %r below it" % (
+            upper.get_title(), lower.get_title())

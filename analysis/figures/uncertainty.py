@@ -10,6 +10,8 @@ NAME = "uncertainty"
 #: 1e-3..1e4: six-digit labels (420000 440000 ...) run into each other at the report's width.
 MAX_X_TICKS = 5
 SCI_LIMITS = (-3, 4)
+#: Space between the rows (style.panels leaves room for legends below the panels; these have theirs inside).
+HSPACE = 0.35
 PANELS = (("gamma_F_vdW1_J_m2", r"JKR $\gamma$, F$_{vdW,1}$", r"$\gamma$ [J/m$^2$]"),
           ("gamma_F_vdW2_J_m2", r"JKR $\gamma$, F$_{vdW,2}$", r"$\gamma$ [J/m$^2$]"),
           ("k_F_vdW1_J_m3", r"linear $k$, F$_{vdW,1}$", r"$k$ [J/m$^3$]"),
@@ -24,6 +26,8 @@ def plot(result, out_dir):
         return style.skip(NAME, "no Monte Carlo samples")
     fig, axes = style.panels(len(PANELS), "Calibrated parameters from the measured inputs' uncertainty "
                              "(%d samples, seed %d)" % (result["samples"], result["seed"]))
+    if not style.CONSTRAINED:
+        fig.subplots_adjust(hspace=HSPACE)   # the legends are inside the panels: no room below needed
     for ax, (q, title, label) in zip(np.ravel(axes), PANELS):
         a = np.asarray(samples[q])
         if np.ptp(a) > 0:
