@@ -5,6 +5,7 @@ lives beside them, not in one of them; only the CLI imports it.
 
     params ──► sweeps ──► runs/ (YADE) ──► reduced.csv ──► convergence.csv
                                                   └──► calibration.json (YADE runs of its own)
+                                                         └──► uncertainty.json (when the params carry sd / interval)
                                                          └──► figures/ ──► report.md, report.html
 
 Everything lands under one results root (default ``results/``).  Raw run output
@@ -22,9 +23,11 @@ import time
 from analysis.paths import ROOT
 from analysis.run import calibrate
 from analysis.findings import convergence
+from analysis.findings import uncertainty as unc
 from analysis import figures
 from analysis.records import reduce
 from analysis.records.calibration import write_calibration
+from analysis.records.io import atomic_write_json
 from analysis.report import build as report
 from analysis.report import stability_section
 from analysis.run import identity, local, runner
@@ -121,6 +124,13 @@ def _run_study(p, results_dir, jobs, force, runner_mode, stream, out, tolerance,
     write_calibration(cal, where["calibration"])
     stream.write(calibrate.format_calibration(cal) + "\n")
 
+    if unc.distributions(p):
+        step("uncertainty of the calibrated parameters (the inputs' sd / interval, %d samples)" % unc.DEFAULT_SAMPLES)
+        result = uncertainty_result(p, cal)
+        for line in result["distributions"] + result["warnings"]:
+            stream.write("  %s\n" % line)
+        stream.write("  %s\n" % ", ".join(write_uncertainty(result, p, results_dir)))
+
     step("figures")
     figs = figures.make_all_figures(df, where["figures"], calibration=cal, runs_dir=where["runs"], params=p,
                                     tolerance=tolerance)
@@ -149,6 +159,29 @@ def _run_study(p, results_dir, jobs, force, runner_mode, stream, out, tolerance,
     where.update(written)
     where["failed_runs"] = failed
     return where
+
+
+def uncertainty_result(p, cal=None, n=unc.DEFAULT_SAMPLES, seed=unc.DEFAULT_SEED, porosity_range=None):
+    """The Monte Carlo of the inputs' uncertainty (analysis/findings/uncertainty.py) with its
+    ``distributions`` lines (one per input) and ``warnings`` (p50 against ``cal``'s calibrated
+    values, or the analytic ones without a calibration)."""
+    result = unc.analyse(p, n=n, seed=seed, porosity_range=porosity_range)
+    result["distributions"] = unc.distribution_lines(p, unc.distributions(p, porosity_range))
+    result["warnings"] = unc.median_warnings(result, unc.calibrated_rows(cal, result))
+    return result
+
+
+def write_uncertainty(result, p, results_dir):
+    """Write ``results_dir``/uncertainty.json (without the samples) and its figure; returns the
+    paths written.  The caller holds the folder's lock and has claimed its parameter set."""
+    from analysis.figures import uncertainty as fig
+    os.makedirs(results_dir, exist_ok=True)
+    paths = fig.plot(result, results_dir)
+    record = {k: v for k, v in result.items() if not k.startswith("_")}
+    record["params"] = p.path
+    path = unc.record_path(results_dir)
+    atomic_write_json(path, record)
+    return [path] + list(paths or [])
 
 
 def _failed_words(failed, calibration_results):

@@ -559,7 +559,7 @@ def test_tabor_parameter_against_a_hand_computation(written_report):
     assert contact.tabor_parameter(gamma, Rs, E_glass, z0) == pytest.approx(hand_glass, rel=1e-12)
     assert 0.55 < hand_glass < 0.65, "about 0.6 with real glass, got %g" % hand_glass
     _, _, md, _ = written_report
-    assert "### Tabor parameter" in md and "Tabor 1977" in md and "The ± is the numerical bracketing only" in md
+    assert "### Tabor parameter" in md and "Tabor 1977" in md and "*Bracketing* is the numerical bracketing only" in md
     for r in (x for x in make_calibration(run_params("jkr"))["results"] if x["law"] == "jkr"):
         mu = contact.tabor_parameter(r["simulated_parameter"], Rs, E, z0)
         assert "%.3g (JKR)" % mu in md, "the report must give mu = %.3g for %s" % (mu, r["target"])

@@ -7,9 +7,9 @@ import os
 import sys
 
 from analysis.cli.common import CLIError, add_params_options, load_params
+from analysis.cli.run_commands import add_parameter_set_option
 from analysis.findings import uncertainty as unc
 from analysis.records import summaries
-from analysis.records.io import atomic_write_json
 from analysis.records.parameter_set import params_file_of
 from analysis.report import export as export_mod
 
@@ -20,9 +20,8 @@ def print_percentiles(result, out):
     out.write("Monte Carlo: %d samples, seed %d%s\n" % (
         result["samples"], result["seed"],
         ", %d dropped (outside an input's domain)" % result["dropped"] if result["dropped"] else ""))
-    for key, d in result["inputs"].items():
-        out.write("  %-38s %s\n" % (key, "normal, sd %g" % d[1] if d[0] == "normal" else
-                                    "uniform on [%g, %g]" % (d[1], d[2])))
+    for line in result["distributions"]:
+        out.write("  %s\n" % line)
     out.write("%-20s%s\n" % ("quantity", LEVEL_HEADER))
     for q, vals in result["percentiles"].items():
         out.write("%-20s%s\n" % (q, "".join("%12.4g" % v for v in vals)))
@@ -70,22 +69,31 @@ def _verify(p, result, out_dir, out):
 
 
 def cmd_uncertainty(args, out):
+    from analysis import study
+    from analysis.records.calibration import load_calibration
+    from analysis.run import identity
+    from analysis.run.lock import folder_lock
     p = load_params(args)
-    result = unc.analyse(p, n=args.samples, seed=args.seed, porosity_range=args.porosity_range)
-    print_percentiles(result, out)
-    print_sensitivity(result, out)
-    for line in result["statements"]:
-        out.write("- %s\n" % line)
-    os.makedirs(args.out, exist_ok=True)
-    if args.verify:
-        result["verification"] = _verify(p, result, args.out, out)
-    from analysis.figures import uncertainty as fig
-    paths = fig.plot(result, args.out)
-    record = {k: v for k, v in result.items() if not k.startswith("_")}
-    record["params"] = p.path
-    path = os.path.join(args.out, "uncertainty.json")
-    atomic_write_json(path, record)
-    out.write("Wrote %s%s\n" % (path, "".join(", " + x for x in paths)))
+    results_dir = os.path.abspath(args.results_dir)
+    with folder_lock(results_dir, "uncertainty", "--results-dir"):
+        # the folder's parameter set, as the study claims it: another set's folder is refused
+        identity.claim(results_dir, p, replace=args.force_new_parameter_set)
+        cal_path = os.path.join(results_dir, "calibration.json")
+        cal = load_calibration(cal_path) if os.path.isfile(cal_path) else None
+        result = study.uncertainty_result(p, cal, n=args.samples, seed=args.seed,
+                                          porosity_range=args.porosity_range)
+        print_percentiles(result, out)
+        print_sensitivity(result, out)
+        for line in result["statements"]:
+            out.write("- %s\n" % line)
+        out.write("p50 compared with %s\n" % ("the calibrated values of %s" % cal_path if cal else
+                                              "the analytic values at the file's inputs (no calibration.json)"))
+        for line in result["warnings"]:
+            out.write("%s\n" % line)
+        if args.verify:
+            result["verification"] = _verify(p, result, results_dir, out)
+        paths = study.write_uncertainty(result, p, results_dir)
+    out.write("Wrote %s\n" % ", ".join(paths))
 
 
 def cmd_export(args, out):
@@ -117,8 +125,11 @@ def register(sub):
     p.add_argument("--seed", type=int, default=unc.DEFAULT_SEED, metavar="S", help="random seed (default %(default)s)")
     p.add_argument("--porosity-range", type=float, nargs=2, metavar=("LOW", "HIGH"),
                    help="treat the porosity as uniform on [LOW, HIGH] (e.g. 0.36 0.40 for the paper's beads)")
-    p.add_argument("--out", default=os.path.join("results", "uncertainty"), metavar="DIR",
-                   help="output folder for uncertainty.json and the figure (default %(default)s)")
+    p.add_argument("--results-dir", "--out", dest="results_dir", default="results", metavar="DIR",
+                   help="results folder (the study's): uncertainty.json and its figure go there, and its "
+                        "calibration.json, if any, is compared with the p50 (default %(default)s; --out: the "
+                        "former name)")
+    add_parameter_set_option(p)
     p.add_argument("--verify", action="store_true",
                    help="run YADE pull-offs at the 2.5/50/97.5 percentile parameters (into DIR/uncertainty_runs)")
     p.set_defaults(func=cmd_uncertainty)

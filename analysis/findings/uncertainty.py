@@ -6,7 +6,17 @@ them through eqs (1)-(3) (analysis.physics.targets) and the inverse laws (analys
 JKR gamma = F / (3 pi R*), the linear-cohesion k) to F_vdW,1, F_vdW,2, gamma and k, and gives
 their percentiles; a one-at-a-time table moves each input alone to -1 sd / +1 sd (or to its
 interval's ends) and gives the relative change of gamma and k.  docs/physics.md#uncertainty.
+
+The band (p2.5, p50, p97.5) of each law's parameter per target is stored in the record
+(``uncertainty.json`` of a results folder, under ``band``); :func:`read_band` is the one reader of
+it for the report and the export.  An interval is sampled as uniform (a normal around the value
+for an sd): :func:`distribution_lines` says so per input, :func:`median_warnings` warns where the
+p50 moved away from the calibrated value by more than its numerical bracketing.
 """
+import json
+import math
+import os
+
 import numpy as np
 
 from analysis.config.uncertainty_fields import UNCERTAIN_KEYS
@@ -211,9 +221,12 @@ def analyse(p, n=DEFAULT_SAMPLES, seed=DEFAULT_SEED, porosity_range=None):
     oat = one_at_a_time(p, dists)
     preload = preload_check(p, base)
     por = porosity_effect(p)
+    pct = percentiles(values)
     return {"samples": n, "seed": seed, "dropped": dropped, "percentile_levels": list(PERCENTILES),
             "inputs": {k: list(d) for k, d in dists.items()}, "nominal": base,
-            "percentiles": percentiles(values), "one_at_a_time": oat, "preload": preload,
+            "percentiles": pct, "band": band_of(pct, contact.effective_radius(p["particle.radius_m"],
+                                                                               p["particle.radius_m"])),
+            "one_at_a_time": oat, "preload": preload,
             "porosity_effect": por, "statements": statements(p, dists, oat, preload, por),
             "_samples": values}
 
@@ -236,3 +249,111 @@ def expected_force(p, law, parameter):
     if law == "jkr":
         return jkr.JKRCurve(parameter, E_eff, R_eff).pulloff_force
     return -linear_cohesion.LinearCohesionCurve(parameter, E_eff, R_eff, R).force_minimum
+
+
+#: The band's levels: p2.5, p50, p97.5 (a 95 % band and its median).
+BAND_LEVELS = (2.5, 50.0, 97.5)
+#: The record's file in a results folder.
+RECORD_NAME = "uncertainty.json"
+
+
+def band_of(pct, R_eff):
+    """{law: {target: [p2.5, p50, p97.5]}} of the law parameter (jkr, dmt: gamma; linear: k) from
+    the percentiles ``pct``; DMT's gamma = F / (4 pi R*) is monotone in F, so its percentiles are
+    those of F mapped through it (``R_eff`` the pair's effective radius)."""
+    idx = [PERCENTILES.index(level) for level in BAND_LEVELS]
+    out = {"jkr": {}, "linear": {}, "dmt": {}}
+    for t in TARGETS:
+        out["jkr"][t] = [pct["gamma_%s_J_m2" % t][i] for i in idx]
+        out["linear"][t] = [pct["k_%s_J_m3" % t][i] for i in idx]
+        out["dmt"][t] = [inverse.dmt_surface_energy_for_force(pct[t + "_N"][i], R_eff) for i in idx]
+    return out
+
+
+def record_path(results_dir):
+    """Where the uncertainty record of a results folder lives."""
+    return os.path.join(results_dir, RECORD_NAME)
+
+
+def read_band(results_dir):
+    """The band of ``results_dir``'s uncertainty record: {law: {target: (p2.5, p50, p97.5)}}
+    (laws jkr, linear, dmt; targets F_vdW1, F_vdW2), or None when the folder has no record.  A
+    record written before the band was stored gives its jkr and linear bands from the percentiles."""
+    path = record_path(results_dir)
+    if not os.path.isfile(path):
+        return None
+    with open(path, encoding="utf-8") as fh:
+        record = json.load(fh)
+    band = record.get("band")
+    if band is None:
+        idx = [PERCENTILES.index(level) for level in BAND_LEVELS]
+        pct = record.get("percentiles") or {}
+        band = {"jkr": {t: [pct["gamma_%s_J_m2" % t][i] for i in idx] for t in TARGETS},
+                "linear": {t: [pct["k_%s_J_m3" % t][i] for i in idx] for t in TARGETS}}
+    return {law: {t: tuple(float(v) for v in vals) for t, vals in by_target.items()}
+            for law, by_target in band.items()}
+
+
+def distribution_lines(p, dists):
+    """One line per uncertain input: the distribution it was sampled from.  An interval is
+    sampled as uniform: where its midpoint is not the file's value, the line says so (the
+    samples are then not centred on the value, and the p50 moves)."""
+    out = []
+    for key, d in dists.items():
+        if d[0] == "normal":
+            out.append("%s (%s): normal, mean %g (the file's value), sd %g" % (SHORT[key], key, p[key], d[1]))
+            continue
+        mid = 0.5 * (d[1] + d[2])
+        off = mid / p[key] - 1.0
+        out.append("%s (%s): uniform on [%g, %g] (an interval is sampled as uniform); %s" % (
+            SHORT[key], key, d[1], d[2], "centred on the file's value %g" % p[key] if abs(off) < 1e-9 else
+            "ASYMMETRIC: its midpoint %g is %+.1f %% from the file's value %g" % (mid, 100.0 * off, p[key])))
+    if "material.sauter_diameter_m" in dists and "material.curvature_radius_m" not in dists:
+        out.append("r (material.curvature_radius_m) = %g m is fixed: it is its own entry, not d_sv / 2, so d_sv's "
+                   "uncertainty does not reach F_vdW,2 (give r an sd, e.g. d_sv's sd / 2, to carry it)"
+                   % p["material.curvature_radius_m"])
+    return out
+
+
+def median_standard_error(p16, p84, n):
+    """The sampling standard error of a Monte Carlo median of n samples, from its p16-p84 spread
+    (sqrt(pi / 2) sd / sqrt(n) for a normal)."""
+    return math.sqrt(math.pi / 2.0) * 0.5 * (p84 - p16) / math.sqrt(n)
+
+
+def median_warnings(result, calibrated):
+    """One warning line per (law, target) whose p50 differs from the calibrated value by more
+    than its numerical bracketing and than 3 standard errors of the Monte Carlo median (noise of
+    the sampling itself).  ``calibrated``: rows {law, target, value, bracketing} (the calibration
+    record's simulated_parameter and uncertainty)."""
+    out = []
+    n = max(result["samples"] - result.get("dropped", 0), 1)
+    for row in calibrated:
+        law, t = row["law"], row["target"]
+        band = (result.get("band") or {}).get(law, {}).get(t)
+        if band is None or row.get("value") is None:
+            continue
+        # DMT's gamma is 3/4 of JKR's for every sample: the same relative noise
+        pct = result["percentiles"][("k_%s_J_m3" if law == "linear" else "gamma_%s_J_m2") % t]
+        noise = 3.0 * median_standard_error(pct[1], pct[3], n) * band[1] / pct[2]
+        diff = band[1] - row["value"]
+        limit = max(float(row.get("bracketing") or 0.0), noise)
+        if abs(diff) > limit:
+            out.append("Warning: %s %s: p50 = %.4g differs from the calibrated %.4g by %+.2g %% (more than the "
+                       "bracketing %.2g and the sampling noise %.2g): the inputs' distributions are not centred "
+                       "on the file's values or the formulas are nonlinear in them"
+                       % (law, t, band[1], row["value"], 100.0 * diff / row["value"],
+                          float(row.get("bracketing") or 0.0), noise))
+    return out
+
+
+def calibrated_rows(cal, result=None):
+    """The rows :func:`median_warnings` compares with: the calibration's results ({law, target,
+    value: simulated_parameter, bracketing: uncertainty}); without a calibration, the analytic
+    values at the file's inputs (``result["nominal"]``, no bracketing)."""
+    if cal and cal.get("results"):
+        return [{"law": r["law"], "target": r["target"], "value": r.get("simulated_parameter"),
+                 "bracketing": r.get("uncertainty")} for r in cal["results"]]
+    nominal = (result or {}).get("nominal") or {}
+    return [{"law": law, "target": t, "value": nominal.get(q % t), "bracketing": 0.0}
+            for law, q in (("jkr", "gamma_%s_J_m2"), ("linear", "k_%s_J_m3")) for t in TARGETS]

@@ -17,6 +17,7 @@ from analysis.config import params as params_mod
 from analysis.findings import convergence as conv_mod
 from analysis.findings.seed import seed_analysis
 from analysis.findings.selection import fig2b_choice
+from analysis.findings.uncertainty import read_band
 from analysis.findings.strain import small_strain_census, strain_of_runs
 from analysis.physics import references
 from analysis.records.calibration import load_calibration
@@ -94,11 +95,12 @@ def build_markdown(results_dir, reduced_df, calibration, convergence, figures, p
     rec = material.recommendation_lines(summary, results_dir, df) + sections.constant_speed_lines(cal)
     md = sections.title(len(df) if df is not None else 0, reduced_shown, paper,
                         params.get("material.name") or p.get("material.name"))
-    md += sections.summary(cal, summary, tolerance, seed, E, Rs, paper, rec)
+    band = read_band(results_dir)   # None unless the folder holds an uncertainty record
+    md += sections.summary(cal, summary, tolerance, seed, E, Rs, paper, rec, band=band)
     md += sections.runs(df, runs_shown, reduced_shown)
     md += sections.parameters(params, df, paper)
     md += sections.targets(p, E, Rs, s["radius_m"], paper, popt)
-    md += sections.calibration(cal, Rs, cal_shown, paper, popt)
+    md += sections.calibration(cal, Rs, cal_shown, paper, popt, band=band)
     md += tabor_section.tabor(cal, df, p, E, Rs, paper)
     md += sections.convergence(table, summary, tolerance, reduced_shown, paper, rec)
     report_cmd = "python -m analysis report %s --results %s%s%s" % (

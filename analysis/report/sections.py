@@ -78,14 +78,42 @@ def title(n_runs, reduced_shown, paper=True, material_name=None):
             "(`%s`). SI units; forces are magnitudes of the largest tensile force." % (what, n_runs, reduced_shown), ""]
 
 
-def summary(cal, convergence_summary, tolerance, seed, E, Rs, paper=True, recommendations=()):
-    """The headline findings: calibrated parameters, the JKR factor, the time step, the seed runs."""
+def band_of_result(band, r):
+    """(p2.5, p50, p97.5) of calibration result ``r`` in ``band`` (analysis.findings.uncertainty.read_band),
+    None without one."""
+    return ((band or {}).get(r["law"]) or {}).get(r["target"])
+
+
+def band_text(b):
+    """'p2.5–p97.5 = lo–hi (p50 m)' of a band, '–' without one."""
+    return "p2.5–p97.5 = %s–%s (p50 %s)" % (number(b[0], 3), number(b[2], 3), number(b[1], 3)) if b else "–"
+
+
+def _value_with_band(r, band):
+    """'γ = 0.01434 J/m²' and, with a band, ', band p2.5–p97.5 = ...' (bold in the bullets)."""
+    unit = catalogue.PARAMETER_UNIT.get(r["parameter_name"], "")
+    text = "%s = %s %s" % (_symbol(r["parameter_name"]), number(r.get("simulated_parameter")), unit)
+    b = band_of_result(band, r)
+    return text.rstrip() + (", band %s" % band_text(b) if b else "")
+
+
+def _band_words(band):
+    """How the band was made, for the bullets; '' without one."""
+    return (" The band is the spread of the calibrated parameter from the uncertainties (sd / interval) of the "
+            "measured inputs (`uncertainty.json`, `python -m analysis uncertainty`); the bracketing is the "
+            "calibration's numerical bracketing only." if band else "")
+
+
+def summary(cal, convergence_summary, tolerance, seed, E, Rs, paper=True, recommendations=(), band=None):
+    """The headline findings: calibrated parameters (with the inputs' band when ``band``:
+    analysis.findings.uncertainty.read_band), the JKR factor, the time step, the seed runs."""
     out = ["## Summary", ""]
     for r in (cal or {}).get("results") or []:
-        out.append("- %s, target %s = %s N: **%s = %s ± %s %s** (analytic %s)."
-                   % (law_name(r["law"]), r["target"], number(r["target_force_N"], 3), _symbol(r["parameter_name"]),
-                      number(r.get("simulated_parameter")), number(r.get("uncertainty"), 2),
-                      catalogue.PARAMETER_UNIT.get(r["parameter_name"], ""), number(r["analytic_parameter"])))
+        out.append("- %s, target %s = %s N: **%s** (bracketing %s; analytic %s)."
+                   % (law_name(r["law"]), r["target"], number(r["target_force_N"], 3), _value_with_band(r, band),
+                      number(r.get("uncertainty"), 2), number(r["analytic_parameter"])))
+    if band and (cal or {}).get("results"):
+        out.append("-" + _band_words(band))
     if paper:
         out.append("- The JKR pull-off is F_c = 3πγR\\*, twice the paper's eq (8); γ = 170 J/m² gives %s N, "
                    "orders of magnitude above the paper's micronewton forces."
@@ -248,7 +276,7 @@ def _calibrate_command(cal, cal_shown, params_opt=""):
     return cmd
 
 
-def _calibration_rows(cal, Rs):
+def _calibration_rows(cal, Rs, band=None):
     rows = []
     for r in cal["results"]:
         unit = catalogue.PARAMETER_UNIT.get(r["parameter_name"], "")
@@ -257,28 +285,33 @@ def _calibration_rows(cal, Rs):
             eq8 = number(inverse.eq8_surface_energy_for_force(r["target_force_N"], Rs))
         rows.append([r["law"], r["target"], number(r["target_force_N"]),
                      "%s [%s]" % (r["parameter_name"], unit) if unit else r["parameter_name"],
-                     number(r["analytic_parameter"]),
-                     "%s ± %s" % (number(r.get("simulated_parameter")), number(r.get("uncertainty"), 2)),
-                     eq8 or "–", number(r.get("sensitivity_dlnF_dlnp"), 3), number(r.get("simulated_force_N")),
+                     number(r["analytic_parameter"]), number(r.get("simulated_parameter")),
+                     number(r.get("uncertainty"), 2)] + ([band_text(band_of_result(band, r))] if band else []) +
+                    [eq8 or "–", number(r.get("sensitivity_dlnF_dlnp"), 3), number(r.get("simulated_force_N")),
                      number(r.get("relative_error"), 3), len(r.get("runs") or [])])
-    return markdown_table(["law", "target", "target force [N]", "parameter", "analytic", "calibrated",
-                           "eq (8) convention", "d ln F / d ln p", "simulated force [N]", "rel. error", "runs"], rows)
+    return markdown_table(["law", "target", "target force [N]", "parameter", "analytic", "calibrated", "bracketing"] +
+                          (["band from the inputs"] if band else []) +
+                          ["eq (8) convention", "d ln F / d ln p", "simulated force [N]", "rel. error", "runs"], rows)
 
 
-def calibration(cal, Rs, cal_shown, paper=True, params_opt=""):
-    """The calibrated parameters against the analytic ones, the failures, the command."""
+def calibration(cal, Rs, cal_shown, paper=True, params_opt="", band=None):
+    """The calibrated parameters against the analytic ones (with the inputs' band when ``band``:
+    analysis.findings.uncertainty.read_band), the failures, the command."""
     out = ["## Calibration", ""]
     if not cal or not cal.get("results"):
         return out + ["No calibration results were given (they are written by `python -m analysis calibrate`).", ""]
     out += ["The law parameter whose simulated pull-off force meets each target, within the calibration "
             "tolerance %s (from `%s`). *Analytic* is the closed-form inversion; *calibrated* is found from "
-            "the simulated runs, ± its uncertainty. The ± is the numerical bracketing only: the remaining "
+            "the simulated runs. *Bracketing* is the numerical bracketing only: the remaining "
             "mismatch of the closest simulated force and the simulation's discretisation error, mapped "
             "through d ln F / d ln p; it does not include the uncertainty of the target force, of the "
             "assumed material constants or of the choice of contact law (see the Tabor parameter below). "
-            "For JKR the surface energy with the paper's eq (8) convention (twice ours) is shown beside it."
+            "%sFor JKR the surface energy with the paper's eq (8) convention (twice ours) is shown beside it."
             % (percent(cal.get("tolerance")) if isinstance(cal.get("tolerance"), (int, float)) else "–",
-               cal_shown or "calibration data"), ""]
+               cal_shown or "calibration data",
+               "*Band from the inputs* is the 95 % band (p2.5–p97.5, and its p50) of the calibrated parameter from "
+               "the measured inputs' uncertainties (sd / interval in the parameter file; `uncertainty.json`, "
+               "`python -m analysis uncertainty`). " if band else ""), ""]
     setting = []
     if cal.get("protocol"):
         setting.append("protocol `%s`" % cal["protocol"])
@@ -286,12 +319,11 @@ def calibration(cal, Rs, cal_shown, paper=True, params_opt=""):
         setting.append("time step %s of the Rayleigh step" % percent(cal["dt_fraction"]))
     if setting:
         out += ["The calibration runs used %s." % " and ".join(setting), ""]
-    out += [_calibration_rows(cal, Rs), ""]
+    out += [_calibration_rows(cal, Rs, band), ""]
     for r in cal["results"]:
-        out.append("- %s, target %s (%s N): calibrated %s = %s ± %s %s (analytic %s)."
-                   % (law_name(r["law"]), r["target"], number(r["target_force_N"]), _symbol(r["parameter_name"]),
-                      number(r.get("simulated_parameter")), number(r.get("uncertainty"), 2),
-                      catalogue.PARAMETER_UNIT.get(r["parameter_name"], ""), number(r["analytic_parameter"])))
+        out.append("- %s, target %s (%s N): calibrated %s (bracketing %s; analytic %s)."
+                   % (law_name(r["law"]), r["target"], number(r["target_force_N"]), _value_with_band(r, band),
+                      number(r.get("uncertainty"), 2), number(r["analytic_parameter"])))
     out.append("")
     for f in cal.get("failures") or []:
         out.append("- **Not calibrated**: %s, target %s (%s N): %s." % (

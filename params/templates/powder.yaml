@@ -36,7 +36,9 @@ material:
   separation_distance_m:               # z0 [m], plausible 1e-11 - 1e-8; 4e-10 m is the usual choice (Krupp)
     {value: 4.0e-10, interval: [3.5e-10, 4.5e-10], unit: m, source: assumed, note: "REPLACE if you have better: contact separation distance z0 and its plausible range"}
   curvature_radius_m:                  # r [m], plausible 1e-9 - 1e-2; eq (3): the particle radius, or an asperity radius
-    {value: 10.0e-6, unit: m, source: derived, note: "REPLACE: mean curvature radius r of eq (3); here d_sv / 2"}
+    # r is its own entry, NOT computed from d_sv: d_sv's sd does not reach F_vdW,2 (eq 3). When r is
+    # d_sv / 2, give it sd = d_sv's sd / 2 here to carry that uncertainty into F_vdW,2.
+    {value: 10.0e-6, unit: m, source: derived, note: "REPLACE: mean curvature radius r of eq (3); here d_sv / 2 (update it with d_sv)"}
   # Not used by any formula (documentation only): uncomment to record them.
   # volume_mean_diameter_m: {value: 25.0e-6, unit: m, source: measured}
   # bulk_density_kg_m3:     {value: 1200.0, unit: kg/m3, source: measured}
