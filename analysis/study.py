@@ -124,12 +124,9 @@ def _run_study(p, results_dir, jobs, force, runner_mode, stream, out, tolerance,
     write_calibration(cal, where["calibration"])
     stream.write(calibrate.format_calibration(cal) + "\n")
 
-    if unc.distributions(p):
+    if unc.distributions(p):   # only then: the default study (no sd / interval) writes what it did before
         step("uncertainty of the calibrated parameters (the inputs' sd / interval, %d samples)" % unc.DEFAULT_SAMPLES)
-        result = uncertainty_result(p, cal)
-        for line in result["distributions"] + result["warnings"]:
-            stream.write("  %s\n" % line)
-        stream.write("  %s\n" % ", ".join(write_uncertainty(result, p, results_dir)))
+        _uncertainty_step(p, cal, results_dir, stream)
 
     step("figures")
     figs = figures.make_all_figures(df, where["figures"], calibration=cal, runs_dir=where["runs"], params=p,
@@ -159,6 +156,14 @@ def _run_study(p, results_dir, jobs, force, runner_mode, stream, out, tolerance,
     where.update(written)
     where["failed_runs"] = failed
     return where
+
+
+def _uncertainty_step(p, cal, results_dir, stream):
+    """The study's uncertainty step: the band of every calibrated parameter, into the results folder."""
+    result = uncertainty_result(p, cal)
+    for line in result["distributions"] + result["warnings"]:
+        stream.write("  %s\n" % line)
+    stream.write("  %s\n" % ", ".join(write_uncertainty(result, p, results_dir)))
 
 
 def uncertainty_result(p, cal=None, n=unc.DEFAULT_SAMPLES, seed=unc.DEFAULT_SEED, porosity_range=None):

@@ -112,6 +112,8 @@ def test_distribution_lines_and_the_p50_warning_of_an_asymmetric_interval(tmp_pa
         "expected one warning for jkr F_vdW2 and one for linear F_vdW2 (the moved A), got %s" % warn
     assert "by +2" in [w for w in warn if w.startswith("Warning: jkr")][0], \
         "gamma's p50 about +25 %% from the analytic value: %s" % warn
+    assert "from the analytic " in warn[0], \
+        "without calibration.json the p50 is compared with the analytic value: %s" % warn
 
 
 def test_no_warning_where_the_p50_stays_within_the_bracketing_or_the_noise():
@@ -132,3 +134,11 @@ def test_curvature_radius_line_when_d_sv_has_an_sd_and_r_none(tmp_path):
     lines = unc.distribution_lines(p, unc.distributions(p))
     assert any(ln.startswith("r (material.curvature_radius_m) = ") and "does not reach F_vdW,2" in ln
                for ln in lines), "expected the line saying d_sv's sd does not reach F_vdW,2, got %s" % lines
+
+
+def test_calibration_section_lists_the_p50_warnings_with_the_band():
+    warning = "Warning: jkr F_vdW1: p50 = 0.0143 differs from the calibrated 0.01434 by -0.28 %"
+    md = sections.calibration(CAL, 3e-6, "r/calibration.json", paper=False, band=BAND, band_warnings=[warning])
+    assert "- %s." % warning in md, "expected the bullet '- %s.' in the calibration section" % warning
+    md = sections.calibration(CAL, 3e-6, "r/calibration.json", paper=False, band_warnings=[warning])
+    assert not any(ln.startswith("- Warning") for ln in md), "no band, no warning bullet: %s" % md

@@ -294,6 +294,15 @@ def read_band(results_dir):
             for law, by_target in band.items()}
 
 
+def read_warnings(results_dir):
+    """The p50 warnings of ``results_dir``'s uncertainty record (:func:`median_warnings`), [] without."""
+    path = record_path(results_dir)
+    if not os.path.isfile(path):
+        return []
+    with open(path, encoding="utf-8") as fh:
+        return list(json.load(fh).get("warnings") or [])
+
+
 def distribution_lines(p, dists):
     """One line per uncertain input: the distribution it was sampled from.  An interval is
     sampled as uniform: where its midpoint is not the file's value, the line says so (the
@@ -324,8 +333,8 @@ def median_standard_error(p16, p84, n):
 def median_warnings(result, calibrated):
     """One warning line per (law, target) whose p50 differs from the calibrated value by more
     than its numerical bracketing and than 3 standard errors of the Monte Carlo median (noise of
-    the sampling itself).  ``calibrated``: rows {law, target, value, bracketing} (the calibration
-    record's simulated_parameter and uncertainty)."""
+    the sampling itself).  ``calibrated``: rows {law, target, value, bracketing[, what]} (the
+    calibration record's simulated_parameter and uncertainty; :func:`calibrated_rows`)."""
     out = []
     n = max(result["samples"] - result.get("dropped", 0), 1)
     for row in calibrated:
@@ -339,10 +348,10 @@ def median_warnings(result, calibrated):
         diff = band[1] - row["value"]
         limit = max(float(row.get("bracketing") or 0.0), noise)
         if abs(diff) > limit:
-            out.append("Warning: %s %s: p50 = %.4g differs from the calibrated %.4g by %+.2g %% (more than the "
-                       "bracketing %.2g and the sampling noise %.2g): the inputs' distributions are not centred "
-                       "on the file's values or the formulas are nonlinear in them"
-                       % (law, t, band[1], row["value"], 100.0 * diff / row["value"],
+            out.append("Warning: %s %s: p50 = %.4g differs from the %s %.4g by %+.2g %% (more than the "
+                       "bracketing %.2g and the sampling noise %.2g): an interval not centred on the file's value "
+                       "(see the distributions) or a formula nonlinear in the inputs moves the median"
+                       % (law, t, band[1], row.get("what", "calibrated"), row["value"], 100.0 * diff / row["value"],
                           float(row.get("bracketing") or 0.0), noise))
     return out
 
@@ -355,5 +364,5 @@ def calibrated_rows(cal, result=None):
         return [{"law": r["law"], "target": r["target"], "value": r.get("simulated_parameter"),
                  "bracketing": r.get("uncertainty")} for r in cal["results"]]
     nominal = (result or {}).get("nominal") or {}
-    return [{"law": law, "target": t, "value": nominal.get(q % t), "bracketing": 0.0}
+    return [{"law": law, "target": t, "value": nominal.get(q % t), "bracketing": 0.0, "what": "analytic"}
             for law, q in (("jkr", "gamma_%s_J_m2"), ("linear", "k_%s_J_m3")) for t in TARGETS]

@@ -17,7 +17,7 @@ from analysis.config import params as params_mod
 from analysis.findings import convergence as conv_mod
 from analysis.findings.seed import seed_analysis
 from analysis.findings.selection import fig2b_choice
-from analysis.findings.uncertainty import read_band
+from analysis.findings.uncertainty import read_band, read_warnings
 from analysis.findings.strain import small_strain_census, strain_of_runs
 from analysis.physics import references
 from analysis.records.calibration import load_calibration
@@ -100,7 +100,7 @@ def build_markdown(results_dir, reduced_df, calibration, convergence, figures, p
     md += sections.runs(df, runs_shown, reduced_shown)
     md += sections.parameters(params, df, paper)
     md += sections.targets(p, E, Rs, s["radius_m"], paper, popt)
-    md += sections.calibration(cal, Rs, cal_shown, paper, popt, band=band)
+    md += sections.calibration(cal, Rs, cal_shown, paper, popt, band=band, band_warnings=read_warnings(results_dir))
     md += tabor_section.tabor(cal, df, p, E, Rs, paper)
     md += sections.convergence(table, summary, tolerance, reduced_shown, paper, rec)
     report_cmd = "python -m analysis report %s --results %s%s%s" % (

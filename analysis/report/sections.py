@@ -294,9 +294,9 @@ def _calibration_rows(cal, Rs, band=None):
                           ["eq (8) convention", "d ln F / d ln p", "simulated force [N]", "rel. error", "runs"], rows)
 
 
-def calibration(cal, Rs, cal_shown, paper=True, params_opt="", band=None):
+def calibration(cal, Rs, cal_shown, paper=True, params_opt="", band=None, band_warnings=()):
     """The calibrated parameters against the analytic ones (with the inputs' band when ``band``:
-    analysis.findings.uncertainty.read_band), the failures, the command."""
+    analysis.findings.uncertainty.read_band, and its p50 warnings), the failures, the command."""
     out = ["## Calibration", ""]
     if not cal or not cal.get("results"):
         return out + ["No calibration results were given (they are written by `python -m analysis calibrate`).", ""]
@@ -324,6 +324,7 @@ def calibration(cal, Rs, cal_shown, paper=True, params_opt="", band=None):
         out.append("- %s, target %s (%s N): calibrated %s (bracketing %s; analytic %s)."
                    % (law_name(r["law"]), r["target"], number(r["target_force_N"]), _value_with_band(r, band),
                       number(r.get("uncertainty"), 2), number(r["analytic_parameter"])))
+    out += ["- %s." % w.rstrip(".") for w in (band_warnings if band else ())]
     out.append("")
     for f in cal.get("failures") or []:
         out.append("- **Not calibrated**: %s, target %s (%s N): %s." % (
