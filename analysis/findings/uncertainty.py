@@ -13,15 +13,14 @@ it for the report and the export.  An interval is sampled as uniform (a normal a
 for an sd): :func:`distribution_lines` says so per input, :func:`median_warnings` warns where the
 p50 moved away from the calibrated value by more than its numerical bracketing.
 """
-import json
 import math
-import os
 
 import numpy as np
 
 from analysis.config.uncertainty_fields import UNCERTAIN_KEYS
 from analysis.errors import InputValueError
 from analysis.physics import contact, inverse, jkr, linear_cohesion, targets
+from analysis.records.uncertainty_record import record_path, read_uncertainty_record  # noqa: F401 - record_path for callers
 
 PERCENTILES = (2.5, 16.0, 50.0, 84.0, 97.5)
 DEFAULT_SAMPLES = 10000
@@ -253,8 +252,6 @@ def expected_force(p, law, parameter):
 
 #: The band's levels: p2.5, p50, p97.5 (a 95 % band and its median).
 BAND_LEVELS = (2.5, 50.0, 97.5)
-#: The record's file in a results folder.
-RECORD_NAME = "uncertainty.json"
 
 
 def band_of(pct, R_eff):
@@ -270,20 +267,13 @@ def band_of(pct, R_eff):
     return out
 
 
-def record_path(results_dir):
-    """Where the uncertainty record of a results folder lives."""
-    return os.path.join(results_dir, RECORD_NAME)
-
-
 def read_band(results_dir):
     """The band of ``results_dir``'s uncertainty record: {law: {target: (p2.5, p50, p97.5)}}
     (laws jkr, linear, dmt; targets F_vdW1, F_vdW2), or None when the folder has no record.  A
     record written before the band was stored gives its jkr and linear bands from the percentiles."""
-    path = record_path(results_dir)
-    if not os.path.isfile(path):
+    record = read_uncertainty_record(results_dir)
+    if record is None:
         return None
-    with open(path, encoding="utf-8") as fh:
-        record = json.load(fh)
     band = record.get("band")
     if band is None:
         idx = [PERCENTILES.index(level) for level in BAND_LEVELS]
@@ -296,11 +286,7 @@ def read_band(results_dir):
 
 def read_warnings(results_dir):
     """The p50 warnings of ``results_dir``'s uncertainty record (:func:`median_warnings`), [] without."""
-    path = record_path(results_dir)
-    if not os.path.isfile(path):
-        return []
-    with open(path, encoding="utf-8") as fh:
-        return list(json.load(fh).get("warnings") or [])
+    return list((read_uncertainty_record(results_dir) or {}).get("warnings") or [])
 
 
 def distribution_lines(p, dists):
