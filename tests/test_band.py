@@ -142,3 +142,29 @@ def test_calibration_section_lists_the_p50_warnings_with_the_band():
     assert "- %s." % warning in md, "expected the bullet '- %s.' in the calibration section" % warning
     md = sections.calibration(CAL, 3e-6, "r/calibration.json", paper=False, band_warnings=[warning])
     assert not any(ln.startswith("- Warning") for ln in md), "no band, no warning bullet: %s" % md
+
+
+def test_export_prints_the_band_beside_each_value(tmp_path, capsys):
+    """export reads the calibration's results folder's uncertainty record: the band of our
+    parameter beside the value (read_band's p2.5, p50, p97.5), in the text and in --json."""
+    from analysis.records.calibration import write_calibration
+    f = write(tmp_path, "cohesion_Pa: {value: 75.0, unit: Pa, source: table1, sd: 7.5}\n")
+    res = tmp_path / "res"
+    assert main(["uncertainty", "--params", f, "--samples", "300", "--results-dir", str(res)]) == 0
+    write_calibration(CAL, str(res / "calibration.json"))
+    capsys.readouterr()
+    band = unc.read_band(str(res))["jkr"]["F_vdW1"]
+    assert main(["export", "--code", "lammps", "--params", f, "--calibration", str(res / "calibration.json")]) == 0
+    text = capsys.readouterr().out
+    expected = "Band of our jkr F_vdW1 value 0.01434 (from the inputs' uncertainty): %s" % sections.band_text(band)
+    assert expected in text, "expected %r in the export, got:\n%s" % (expected, text)
+    assert main(["export", "--code", "lammps", "--params", f, "--calibration", str(res / "calibration.json"),
+                 "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    jkr = [r for r in rows if r["law"] == "jkr" and r["target"] == "F_vdW1"]
+    assert jkr and all(tuple(r["band"]) == tuple(band) for r in jkr), "--json rows carry band %s" % (band,)
+    empty = tmp_path / "nounc"
+    empty.mkdir()
+    write_calibration(CAL, str(empty / "calibration.json"))
+    assert main(["export", "--code", "edem", "--params", f, "--calibration", str(empty / "calibration.json")]) == 0
+    assert "Band: none in this results folder" in capsys.readouterr().out, "without a record: say how to get one"

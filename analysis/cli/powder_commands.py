@@ -107,13 +107,40 @@ def cmd_export(args, out):
         args.params = params_file_of(os.path.dirname(os.path.abspath(path)))
     p = load_params(args)
     rows = export_mod.export_rows(load_calibration(path), p, args.code, args.material_modulus)
+    _attach_band(rows, os.path.dirname(os.path.abspath(path)))
     if args.json:
         out.write(json.dumps(rows, indent=1, default=str) + "\n")
         return
     out.write("Calibration %s, parameters %s\n" % (path, p.path))
     for line in export_mod.format_rows(rows):
         out.write(line + "\n")
+    _print_band(rows, out)
     _print_blocks(rows, p, args.verify, out)
+
+
+def _attach_band(rows, results_dir):
+    """Each row's band of our parameter, (p2.5, p50, p97.5), from the results folder's uncertainty
+    record (analysis.findings.uncertainty.read_band; None without one)."""
+    band = unc.read_band(results_dir) or {}
+    for row in rows:
+        row["band"] = (band.get(row["law"]) or {}).get(row["target"])
+
+
+def _print_band(rows, out):
+    """The band beside each calibrated value, or where to get one."""
+    from analysis.report.sections import band_text
+    shown = [r for r in rows if r.get("band")]
+    if not shown:
+        out.write("Band: none in this results folder (give the inputs an sd or interval in the parameter file and "
+                  "run the study, or 'python -m analysis uncertainty --results-dir DIR').\n")
+        return
+    seen = set()
+    for r in shown:
+        if (r["law"], r["target"]) in seen:
+            continue
+        seen.add((r["law"], r["target"]))
+        out.write("Band of our %s %s value %.6g (from the inputs' uncertainty): %s\n"
+                  % (r["law"], r["target"], r["ours"], band_text(r["band"])))
 
 
 def _print_blocks(rows, p, verify, out):
