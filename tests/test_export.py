@@ -115,3 +115,30 @@ def test_cli_export_takes_the_material_of_the_calibrations_results_folder(tmp_pa
     text = capsys.readouterr().out
     assert "parameters %s" % yaml_path in text, "expected the folder's parameter file %s in: %s" % (yaml_path, text)
     assert "E = 5e+07 Pa" in text, "expected the softened-E warning with that file's E = 5e+07 Pa in: %s" % text
+
+
+def test_bond_number_by_hand():
+    """Bo = F / ((4/3) pi R^3 rho g): F = 1e-6 N, R = 5e-5 m, rho = 2500, g = 9.81: m g = 1.2841e-8 N,
+    Bo = 77.87; the same F on a particle of radius 6.25e-5 m: ratio (6.25/5)^3 = 1.953."""
+    from analysis.physics import targets
+    b = targets.bond_check(1e-6, 5e-5, 6.25e-5, 2500.0, 9.81)
+    w = 4.0 / 3.0 * math.pi * 5e-5 ** 3 * 2500.0 * 9.81
+    assert b["dem"] == pytest.approx(1e-6 / w, rel=1e-12), "Bo = F / m g = %.6g expected" % (1e-6 / w)
+    assert b["ratio"] == pytest.approx(1.25 ** 3, rel=1e-12) and not b["mismatch"], \
+        "ratio (6.25/5)^3 = 1.953, within 10x expected; got %s" % b
+    assert targets.bond_check(1e-6, 6e-3, 6e-6, 2500.0)["mismatch"], "a ratio of 1e-9 is a mismatch"
+
+
+def test_export_warns_when_the_dem_particle_is_far_larger_than_the_powders(tmp_path, capsys):
+    """The issue's case: a DEM radius of 6e-3 m for d_sv = 12 um: Bo ratio (6e-6 / 6e-3)^3 = 1e-9."""
+    write_calibration(calibration(), str(tmp_path / "calibration.json"))
+    cal = str(tmp_path / "calibration.json")
+    assert main(["export", "--code", "edem", "--calibration", cal]) == 0
+    text = capsys.readouterr().out
+    assert "Bond number at" in text and "Warning: the DEM particle's Bond number" not in text, \
+        "the beads (R = 50 um, d_sv / 2 = 62.5 um): the Bond numbers printed, no warning expected:\\n%s" % text
+    assert main(["export", "--code", "edem", "--calibration", cal, "--set", "particle.radius_m=6e-3",
+                 "--set", "material.sauter_diameter_m=12e-6"]) == 0
+    text = capsys.readouterr().out
+    assert "Warning: the DEM particle's Bond number is 1e-09 x the real particle's" in text, \
+        "ratio (6e-6 / 6e-3)^3 = 1e-09 expected in the warning:\\n%s" % text

@@ -115,7 +115,30 @@ def cmd_export(args, out):
     for line in export_mod.format_rows(rows):
         out.write(line + "\n")
     _print_band(rows, out)
+    _print_bond(rows, p, out)
     _print_blocks(rows, p, args.verify, out)
+
+
+def _print_bond(rows, p, out):
+    """The Bond number Bo = F / (m g) of the DEM particle and of the real one (d_sv / 2) at each
+    target force, with a warning where they differ by more than targets.BOND_MISMATCH_FACTOR."""
+    from analysis.physics import targets
+    R, d_sv = p["particle.radius_m"], p["material.sauter_diameter_m"]
+    rho, g = p["particle.density_kg_m3"], p["simulation.gravity_m_s2"]
+    seen = set()
+    for r in rows:
+        F = r.get("target_force_N")
+        if F is None or r["target"] in seen:
+            continue
+        seen.add(r["target"])
+        b = targets.bond_check(F, R, 0.5 * d_sv, rho, g)
+        out.write("Bond number at %s = %.4g N: DEM particle (R = %.4g m) %.4g, real particle (d_sv / 2 = %.4g m) "
+                  "%.4g, ratio %.3g\n" % (r["target"], F, R, b["dem"], 0.5 * d_sv, b["real"], b["ratio"]))
+        if b["mismatch"]:
+            out.write("Warning: the DEM particle's Bond number is %.3g x the real particle's (more than %g x apart): "
+                      "with R = %.4g m its weight, not the cohesion, sets how the powder flows; choose R nearer "
+                      "d_sv / 2 or scale the force with the particle (docs/physics.md#export)\n"
+                      % (b["ratio"], targets.BOND_MISMATCH_FACTOR, R))
 
 
 def _attach_band(rows, results_dir):

@@ -33,3 +33,24 @@ def hamaker_force(hamaker_constant_J, curvature_radius_m, separation_distance_m)
 def particle_weight(radius_m, density_kg_m3, gravity_m_s2=9.81):
     """Weight of one sphere, (4/3) pi R^3 rho g  [N]."""
     return (4.0 / 3.0) * math.pi * radius_m ** 3 * density_kg_m3 * gravity_m_s2
+
+
+#: A DEM particle whose Bond number differs from the real particle's by more than this factor
+#: does not carry the powder's ratio of cohesion to weight (the export warns).
+BOND_MISMATCH_FACTOR = 10.0
+
+
+def bond_number(force_N, radius_m, density_kg_m3, gravity_m_s2=9.81):
+    """Granular Bond number Bo = F / (m g): the largest adhesive force over one particle's weight."""
+    return force_N / particle_weight(radius_m, density_kg_m3, gravity_m_s2)
+
+
+def bond_check(force_N, dem_radius_m, real_radius_m, density_kg_m3, gravity_m_s2=9.81):
+    """{"dem": Bo of the DEM particle, "real": Bo of the real particle (radius d_sv / 2), "ratio":
+    dem / real, "mismatch": ratio outside [1/BOND_MISMATCH_FACTOR, BOND_MISMATCH_FACTOR]} for the
+    same pull-off force ``force_N``; the ratio is (real / dem radius)^3."""
+    dem = bond_number(force_N, dem_radius_m, density_kg_m3, gravity_m_s2)
+    real = bond_number(force_N, real_radius_m, density_kg_m3, gravity_m_s2)
+    ratio = dem / real
+    return {"dem": dem, "real": real, "ratio": ratio,
+            "mismatch": not (1.0 / BOND_MISMATCH_FACTOR <= ratio <= BOND_MISMATCH_FACTOR)}
