@@ -189,3 +189,13 @@ def test_uncertainty_x_labels_do_not_overlap(monkeypatch, tmp_path):
         xbox, tbox = upper.xaxis.get_tightbbox(renderer), lower.title.get_window_extent(renderer)
         assert not xbox.overlaps(tbox), "the x label of %r runs into the title of %r below it" % (
             upper.get_title(), lower.get_title())
+
+
+def test_another_materials_fig3_draws_no_paper_eq8_line(powder, monkeypatch, tmp_path):
+    """The paper's eq (8), 1.5 pi gamma R*, belongs to its glass beads: another material's Fig 3
+    legend has the analytic F_c = 3 pi gamma R* and no eq (8) line."""
+    kept = _captured(monkeypatch, paper_fig)
+    paper_fig.fig3(powder["df"], str(tmp_path), powder["params"])
+    labels = [t.get_text() for ax in kept[0].axes if ax.get_legend() for t in ax.get_legend().get_texts()]
+    assert any("3\\pi" in l or "3π" in l for l in labels), "the analytic F_c line expected in %s" % labels
+    assert not any("eq (8)" in l for l in labels), "no paper's eq (8) line for another material; got %s" % labels

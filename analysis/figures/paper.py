@@ -157,12 +157,14 @@ def draw_fig2a(df, params=None):
     if runs is None:
         return None, "no usable JKR runs"
     good, n_out, breakoff, p, E, R, protos = runs
+    paper = is_paper_material(p)
     fig, pairs = panels_with_residuals(len(protos), "JKR pull-off force against surface energy at several time "
-                                       "steps (cf. the paper's Fig. 2a; break-off: %s)" % breakoff)
+                                       "steps (%sbreak-off: %s)" % ("cf. the paper's Fig. 2a; " if paper else "",
+                                                                    breakoff))
     for (ax, ax_res), proto in zip(pairs, protos):
         sub = good[good["protocol"] == proto]
         ys = _series_by_dt(ax, sub, ax_res=ax_res)
-        ys += _jkr_analytic(ax, sub["parameter"], E, R)
+        ys += _jkr_analytic(ax, sub["parameter"], E, R, eq8=paper)   # the paper's eq (8): its material only
         ys += _weight_line(ax, proto, p)
         _small_strain_span((ax, ax_res), sub["parameter"], E, R, references.contact_setup(p)["radius_m"])
         _finish_force_panel(ax, sub["parameter"], ys, n_out if proto == protos[0] else 0,
@@ -331,7 +333,7 @@ def fig3(df, out_dir, params=None, dt_fraction=PAPER_FIG3_DT_FRACTION, name="fig
         d = steps[proto]
         sub = sub[np.isclose(sub["dt_fraction"], d, rtol=1e-9)]
         ys = _series_by_dt(ax, sub)
-        ys += _jkr_analytic(ax, sub["parameter"], E, R)
+        ys += _jkr_analytic(ax, sub["parameter"], E, R, eq8=is_paper_material(p))
         ys += _target_lines(ax, p) + _weight_line(ax, proto, p)
         _small_strain_span((ax,), sub["parameter"], E, R, references.contact_setup(p)["radius_m"])
         _finish_force_panel(ax, sub["parameter"], ys, n_out if proto == protos[0] else 0,
