@@ -4,12 +4,12 @@ results folder (analysis.findings.uncertainty.read_band), ``uncertainty --result
 folder's parameter-set identity, the distribution line of each input and the p50 warning.  No YADE."""
 import json
 import math
-import textwrap
 
 from analysis.cli import main
 from analysis.config import params
 from analysis.findings import uncertainty as unc
 from analysis.report import sections
+from test_uncertainty import write   # the parameter file with a material block of its own
 
 #: A hand-made calibration result and band: the issue's fine pigment numbers.
 CAL = {"tolerance": 1e-3, "results": [
@@ -22,14 +22,6 @@ CAL = {"tolerance": 1e-3, "results": [
     "failures": []}
 BAND = {"jkr": {"F_vdW1": (0.0087, 0.0143, 0.0228)}}
 NO_SEED = {"runs": [], "weight_N": None}
-
-
-def write(tmp_path, material_extra, name="p.yaml", top=""):
-    text = "extends: %s\n%smaterial:\n%s" % (params.DEFAULT_PARAMS, top, textwrap.indent(
-        textwrap.dedent(material_extra), "  "))
-    path = tmp_path / name
-    path.write_text(text)
-    return str(path)
 
 
 def test_summary_shows_the_band_beside_the_value_and_names_the_bracketing():

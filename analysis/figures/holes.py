@@ -14,7 +14,7 @@ import pandas as pd
 
 from analysis.findings import holes as holes_mod
 from analysis.findings.ablation import force_floor
-from analysis.figures.style import finish, panels, percent_label, save, skip, styled
+from analysis.figures.style import dt_colors, finish, panels, percent_label, save, skip, styled
 from analysis.physics import references
 
 GAMMA_LABEL = r"surface energy $\gamma$ [J/m$^2$]"
@@ -41,12 +41,6 @@ def _reference_lines(ax, p):
     floor = force_floor(_targets(p))
     ax.axhline(floor, color="0.6", ls="-.", lw=0.9, label="0 N drawn at %.2g N" % floor)
     return floor
-
-
-def _dt_colors(dts):
-    cmap = matplotlib.colormaps["viridis"]
-    dts = sorted(dts)
-    return {d: cmap(0.9 * i / max(1, len(dts) - 1)) for i, d in enumerate(dts)}
 
 
 def _series(ax, runs, x_col, group_col, colors, labels, floor):
@@ -88,7 +82,7 @@ def fig_gamma(runs, out_dir, p, name="holes_fig2a_fig3"):
     counts = jk.groupby("dt_fraction")["x"].nunique()
     dts = sorted(counts[counts > 2].index)
     jk = jk[jk["dt_fraction"].isin(dts)]
-    colors = _dt_colors(dts)
+    colors = dt_colors(dts)
     lab = lambda d: r"$\Delta t$ = %s of $\Delta t_R$" % percent_label(d)
     for ax, sub, title in ((a, jk, "every time step (Fig 2a)"),
                            (b, jk[np.isclose(jk["dt_fraction"], holes_mod.PAPER_MAIN_DT)],
@@ -136,7 +130,7 @@ def fig_linear(runs, out_dir, p, name="holes_fig4"):
                         "(cf. the paper's Fig. 4)")
     floor = _reference_lines(ax, p)
     dts = sorted(lin["dt_fraction"].unique())
-    _series(ax, lin, "x", "dt_fraction", _dt_colors(dts), lambda d: r"$\Delta t$ = %s of $\Delta t_R$"
+    _series(ax, lin, "x", "dt_fraction", dt_colors(dts), lambda d: r"$\Delta t$ = %s of $\Delta t_R$"
             % percent_label(d), floor)
     _unsettled_legend(ax)
     ax.set_xscale("log")

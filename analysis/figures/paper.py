@@ -9,7 +9,6 @@ the data for a figure are missing it warns (FigureSkipped) and returns ``[]``.  
 first panel.  Analytic curves come from the physics modules (jkr, linear_cohesion), the targets
 from references.target_forces.
 """
-import matplotlib
 import numpy as np
 import pandas as pd
 
@@ -17,7 +16,7 @@ from analysis.findings.paper import PAPER_FIG2B_GAMMA, PAPER_FIG3_DT_FRACTION, i
 from analysis.findings.strain import SMALL_STRAIN_RATIO
 from analysis.findings.selection import (fig2b_surface_energy, main_breakoff, nearest, params_or_table,
                                          protocols_present, sphere_contact, usable_runs_of_law)
-from analysis.figures.style import (excluded_note, finish, finish_with_residuals, log_axes, panels,
+from analysis.figures.style import (dt_colors, excluded_note, finish, finish_with_residuals, log_axes, panels,
                                     panels_with_residuals, parameter_grid, percent_label, save, skip, styled)
 from analysis.physics import jkr
 from analysis.physics import linear_cohesion
@@ -31,12 +30,6 @@ K_LABEL = r"cohesion energy density $k$ [J/m$^3$]"
 
 
 # --- panel pieces (each returns the y values it drew, for the axis scaling) ---------------------
-def _dt_colors(dts):
-    dts = sorted(dts)
-    cmap = matplotlib.colormaps["viridis"]
-    return {d: cmap(0.9 * i / max(1, len(dts) - 1)) for i, d in enumerate(dts)}
-
-
 def _weight_line(ax, protocol, p):
     if protocol == "seed":
         w = references.contact_setup(p)["weight_N"]
@@ -109,7 +102,7 @@ def _marker_size(i, n):
 def _series_by_dt(ax, sub, dts=None, ax_res=None):
     """The simulated force per dt fraction against the parameter (and, on ``ax_res``, F/F_ref - 1)."""
     dts = sorted(sub["dt_fraction"].unique()) if dts is None else dts
-    colors = _dt_colors(dts)
+    colors = dt_colors(dts)
     ys = []
     for i, d in enumerate(dts):
         s = sub[np.isclose(sub["dt_fraction"], d, rtol=1e-9)]

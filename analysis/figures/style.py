@@ -217,3 +217,10 @@ def finish_with_residuals(ax, ax_res, title, xlabel, ylabel=FORCE_LABEL):
     ax_res.set_xlabel(xlabel)
     handles, labels = ax.get_legend_handles_labels()
     ax_res.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, -0.45), ncol=2, framealpha=0.85)
+
+
+def dt_colors(dts):
+    """{time-step fraction: colour}: one viridis colour per step, in increasing order."""
+    dts = sorted(dts)
+    cmap = matplotlib.colormaps["viridis"]
+    return {d: cmap(0.9 * i / max(1, len(dts) - 1)) for i, d in enumerate(dts)}

@@ -35,7 +35,6 @@ The exact W is evaluated from the curve (the quadratic forms above are its small
 inverted by bisection (:func:`largest_increment`); ``constant_speed_step`` turns the increment
 into the largest dt = h / (c V) and its fraction of the Rayleigh step.
 """
-import math
 
 from analysis.physics import contact
 from analysis.physics import dmt

@@ -63,3 +63,21 @@ def log_csv_text(columns, rows):
     for r in rows:
         lines.append(",".join(("%.12g" % x) if isinstance(x, float) else str(x) for x in r))
     return "\n".join(lines) + "\n"
+
+
+def read_json_object(path, error):
+    """The JSON object in ``path`` (a dict), None when the file does not exist; ``error`` (an
+    exception class) with a one-line message naming the path when it cannot be read, is not
+    valid JSON or is not an object."""
+    try:
+        with open(path, encoding="utf-8") as fh:
+            data = json.load(fh)
+    except FileNotFoundError:
+        return None
+    except (ValueError, UnicodeDecodeError) as exc:
+        raise error("%s: not valid JSON: %s" % (path, str(exc).splitlines()[0])) from None
+    except OSError as exc:
+        raise error("%s: cannot read: %s" % (path, exc)) from None
+    if not isinstance(data, dict):
+        raise error("%s: not a JSON object" % path)
+    return data

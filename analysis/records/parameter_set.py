@@ -4,11 +4,10 @@ runs) folder to one parameter set (what it means and when it is written: analysi
 The record: ``{"hash": 12 hex digits, "params_file": path or null, "profile": name or null,
 "identity": {dotted key: value}}``.  Standard library only.
 """
-import json
 import os
 
 from analysis.errors import InputValueError
-from analysis.records.io import atomic_write_json
+from analysis.records.io import atomic_write_json, read_json_object
 
 FILE_NAME = "parameter_set.json"
 
@@ -25,19 +24,7 @@ def parameter_set_path(folder):
 def read_parameter_set(folder):
     """The parameter set record of ``folder`` (a dict), None when the folder has none;
     :class:`ParameterSetUnreadable` when it exists but cannot be read or is not an object."""
-    path = parameter_set_path(folder)
-    try:
-        with open(path, encoding="utf-8") as fh:
-            data = json.load(fh)
-    except FileNotFoundError:
-        return None
-    except (ValueError, UnicodeDecodeError) as exc:
-        raise ParameterSetUnreadable("%s: not valid JSON: %s" % (path, str(exc).splitlines()[0])) from None
-    except OSError as exc:
-        raise ParameterSetUnreadable("%s: cannot read: %s" % (path, exc)) from None
-    if not isinstance(data, dict):
-        raise ParameterSetUnreadable("%s: not a JSON object" % path)
-    return data
+    return read_json_object(parameter_set_path(folder), ParameterSetUnreadable)
 
 
 def write_parameter_set(folder, record):

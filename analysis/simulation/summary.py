@@ -8,14 +8,13 @@ written atomically by analysis.records.summaries.write_record.  No YADE here.
 """
 import math
 import operator
-import os
 from dataclasses import dataclass, field
 from typing import List, Optional
 
 from analysis.numerics import stability
 from analysis.physics import references
 from analysis.records.io import json_clean
-from analysis.records.schema import (EXIT_STATUS, FINAL_HOLD, LOG_COLUMN_DOC, LOG_COLUMNS, LOG_INDEX, PHASE_NAMES,
+from analysis.records.schema import (EXIT_STATUS, FINAL_HOLD, LOG_COLUMN_DOC, LOG_INDEX, PHASE_NAMES,
                                      UNSTABLE, WALL_TIME)
 
 #: Notes every summary carries.
