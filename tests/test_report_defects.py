@@ -31,7 +31,7 @@ from analysis.figures import uncertainty as uncertainty_fig  # noqa: E402
 from analysis.records import reduce  # noqa: E402
 from analysis.report import build as report  # noqa: E402
 from analysis.report import material  # noqa: E402
-from analysis.report import sections  # noqa: E402
+from analysis.report import figures_section  # noqa: E402
 from analysis.report.from_results import convergence_findings  # noqa: E402
 
 #: The template powder's sweep as the issue met it: Fig 3's surface energies at 5 % and 10 % of
@@ -97,10 +97,10 @@ def test_fig3_title_names_the_step_drawn(powder, monkeypatch, tmp_path):
 
 
 def test_paper_material_heading_says_the_step_is_the_nearest():
-    heading, caption = sections.fig3_heading_and_caption("fig3", "2.5 % of the Rayleigh step", paper=True)
+    heading, caption = figures_section.fig3_heading_and_caption("fig3", "2.5 % of the Rayleigh step", paper=True)
     assert heading == ("JKR at 2.5 % of the Rayleigh step, with the targets (paper's Fig. 3), the step run "
                        "nearest the paper's 2 %"), heading
-    heading, _ = sections.fig3_heading_and_caption("fig3", "2 % of the Rayleigh step", paper=True)
+    heading, _ = figures_section.fig3_heading_and_caption("fig3", "2 % of the Rayleigh step", paper=True)
     assert heading == "JKR at 2 % of the Rayleigh step, with the targets (paper's Fig. 3)", heading
 
 

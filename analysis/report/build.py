@@ -3,8 +3,10 @@
 The report is derived data: it is rebuilt from the reduced table, the convergence findings
 (:mod:`analysis.findings.convergence`), the seed findings (:mod:`analysis.findings.seed`), the
 calibration results and the figures, and states the command that regenerates each of them.
-The sections are written by :mod:`analysis.report.sections` and
-:mod:`analysis.report.differences`, the HTML by :mod:`analysis.report.html`.
+The sections are written by :mod:`analysis.report.sections` (the headline ones),
+:mod:`analysis.report.timestep_section`, :mod:`analysis.report.figures_section`,
+:mod:`analysis.report.differences` and the other ``*_section`` modules, the HTML by
+:mod:`analysis.report.html`.
 
 Every physical number in the text comes from the physics modules (``references``, ``jkr``,
 ``inverse``, ``targets``) or the findings; none is typed in here.
@@ -28,11 +30,13 @@ from analysis.records.io import atomic_write_text
 from analysis.records.reduce import params_from_table
 from analysis.report import ablation_section
 from analysis.report import differences
+from analysis.report import figures_section
 from analysis.report import holes_section
 from analysis.report import material
 from analysis.report import sections
 from analysis.report import seed_section
 from analysis.report import tabor_section
+from analysis.report import timestep_section
 from analysis.report.format import command_path, number
 from analysis.report.html import markdown_to_html
 
@@ -105,16 +109,17 @@ def build_markdown(results_dir, reduced_df, calibration, convergence, figures, p
     md += sections.targets(p, E, Rs, s["radius_m"], paper, popt)
     md += sections.calibration(cal, Rs, cal_shown, paper, popt, band=band, band_warnings=read_warnings(results_dir))
     md += tabor_section.tabor(cal, df, p, E, Rs, paper)
-    md += sections.convergence(table, summary, tolerance, reduced_shown, paper, rec)
+    md += timestep_section.convergence(table, summary, tolerance, reduced_shown, paper, rec)
     report_cmd = "python -m analysis report %s --results %s%s%s" % (
         reduced_shown, command_path(results_dir), " --runs %s" % runs_shown if runs_shown else "", popt)
     md += _material_sections(df, p, E, Rs, table, summary, seed, params, paper, report_cmd)
     notes = {}
     if (figures or {}).get("force_overlap"):
-        notes["force_overlap"] = sections.strain_note(strain_of_runs(df, runs_dir, p), small_strain_census(df, p))
+        notes["force_overlap"] = figures_section.strain_note(strain_of_runs(df, runs_dir, p),
+                                                             small_strain_census(df, p))
     captions, headings = _fig3_words(df, p, paper, figures or {})
     captions["fig2b"] = _fig2b_caption(df, paper)
-    md += sections.figures(figures or {}, results_dir, reduced_shown, cal_shown, runs_shown, notes, paper,
+    md += figures_section.figures(figures or {}, results_dir, reduced_shown, cal_shown, runs_shown, notes, paper,
                            captions, headings)
     md += sections.extra(extra_sections)
     md += sections.reproduce(results_dir, reduced_shown, runs_shown, cal_shown, fig_dir_shown, tolerance, popt)
@@ -142,7 +147,8 @@ def _fig3_words(df, p, paper, figures):
     for name, runs in (("fig3", clean), ("fig3" + PAPER_SUFFIX, under_paper)):
         steps = fig3_time_steps(runs, p) if name in figures and runs is not None and len(runs) else {}
         if steps:
-            headings[name], captions[name] = sections.fig3_heading_and_caption(name, fig3_step_words(steps), paper)
+            headings[name], captions[name] = figures_section.fig3_heading_and_caption(name, fig3_step_words(steps),
+                                                                                     paper)
     return captions, headings
 
 

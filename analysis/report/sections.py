@@ -1,20 +1,18 @@
-"""The report's sections, each a function that turns given data into a list of Markdown lines.
+"""The report's headline sections, each a function that turns given data into a list of Markdown
+lines: the title, Summary, Runs, Parameters, Targets, Calibration (with the inputs' band), the
+sections other steps wrote, and Reproduce.
 
 Paths arrive already shown (``*_shown``: as a command would name them, see
-:func:`analysis.report.format.command_path`).  The comparison with the paper has its own module,
+:func:`analysis.report.format.command_path`).  The other sections have their own modules: the
+time-step convergence :mod:`analysis.report.timestep_section`, the figures
+:mod:`analysis.report.figures_section`, the comparison with the paper
 :mod:`analysis.report.differences`.
 """
 import os
-import re
 
-import numpy as np
 import pandas as pd
 
 from analysis.config import params as params_mod
-from analysis.findings import convergence as conv_mod
-from analysis.figures import CAPTIONS
-from analysis.findings.paper import PAPER_FIG3_DT_FRACTION
-from analysis.findings.strain import SMALL_STRAIN_RATIO
 from analysis.physics import catalogue
 from analysis.physics import inverse
 from analysis.physics import jkr
@@ -22,39 +20,12 @@ from analysis.physics import references
 from analysis.records.reduce import PARAM_PREFIX, STATUS_OK, status_counts, usable
 from analysis.report import differences
 from analysis.report import seed_section
-from analysis.report.format import command_path, markdown_table, number, percent, relative_path
+from analysis.report.figures_section import strain_note  # noqa: F401 - the force-overlap note, for callers
+from analysis.report.format import command_path, markdown_table, number, percent
+from analysis.report.names import law_name, symbol
 
 #: At most this many runs are listed in a table of runs.
 MAX_LISTED_RUNS = differences.MAX_LISTED_RUNS
-
-FIGURE_TITLES = {
-    "fig2a": "JKR: force against surface energy (paper's Fig. 2a)",
-    "fig2b": "JKR: force against time step (paper's Fig. 2b)",
-    "fig3": "JKR at 2 % of the Rayleigh step, with the targets (paper's Fig. 3)",
-    "fig4": "Linear cohesion: force against energy density (paper's Fig. 4)",
-    "force_overlap": "Force against overlap of representative runs",
-    "calibration": "Calibration",
-}
-FIGURE_TITLES.update({n + "_paper": FIGURE_TITLES[n] + ", under the paper's conditions"
-                      for n in ("fig2a", "fig2b", "fig3", "fig4")})
-FIGURE_TITLES.update({"holes_fig2a_fig3": "Non-adhesive holes: read-out against surface energy (paper's Figs 2a, 3)",
-                      "holes_fig2b": "Non-adhesive holes: read-out against time step (paper's Fig. 2b)",
-                      "holes_fig4": "Non-adhesive holes: linear cohesion against energy density (paper's Fig. 4)",
-                      "holes_states": "Non-adhesive holes: how each run ends",
-                      "holes_sensitivity": "Non-adhesive holes: sensitivity to the unknowns"})
-
-
-def _sentence_case(text):
-    return text[:1].upper() + text[1:]
-
-
-def law_name(law):
-    """A law's display name at the start of a sentence."""
-    return _sentence_case(catalogue.LAW_DISPLAY_NAME.get(law, law))
-
-
-def _symbol(parameter_name):
-    return catalogue.PARAMETER_SYMBOL.get(parameter_name, parameter_name)
 
 
 #: The paper, cited once at the top of every report: for the glass beads the report reproduces and
@@ -93,7 +64,7 @@ def band_text(b):
 def _value_with_band(r, band):
     """'γ = 0.01434 J/m²' and, with a band, ', band p2.5–p97.5 = ...' (bold in the bullets)."""
     unit = catalogue.PARAMETER_UNIT.get(r["parameter_name"], "")
-    text = "%s = %s %s" % (_symbol(r["parameter_name"]), number(r.get("simulated_parameter")), unit)
+    text = "%s = %s %s" % (symbol(r["parameter_name"]), number(r.get("simulated_parameter")), unit)
     b = band_of_result(band, r)
     return text.rstrip() + (", band %s" % band_text(b) if b else "")
 
@@ -149,7 +120,7 @@ def constant_speed_lines(cal):
         if not r.get("constant_speed_dt_s"):
             continue
         items.append("%s at %s = %s %s (%s, V = %s m/s): **dt ≤ %s s (%s of the Rayleigh step)**, V·dt ≤ %s m" % (
-            catalogue.LAW_DISPLAY_NAME.get(r["law"], r["law"]), _symbol(r["parameter_name"]),
+            catalogue.LAW_DISPLAY_NAME.get(r["law"], r["law"]), symbol(r["parameter_name"]),
             number(r.get("simulated_parameter")), catalogue.PARAMETER_UNIT.get(r["parameter_name"], ""), r["target"],
             number(r["constant_speed_plate_speed_m_s"]), number(r["constant_speed_dt_s"], 3),
             percent(r["constant_speed_dt_fraction"], 3), number(r["constant_speed_increment_m"], 3)))
@@ -340,128 +311,6 @@ def calibration(cal, Rs, cal_shown, paper=True, params_opt="", band=None, band_w
                     "density change the force a lot" if paper else ""), ""]
     return out
 
-
-def _signed(x):
-    return "%+.2e" % x if np.isfinite(x) else "–"
-
-
-def convergence(table, convergence_summary, tolerance, reduced_shown, paper=True, recommendations=()):
-    """The convergence findings (analysis.findings.convergence), the recommended step per law
-    and the per-group table with each group's verdict."""
-    out = ["## Time-step convergence", "",
-           "For each group of usable runs that differ only in the time step, the pull-off force is "
-           "compared with its value at the smallest time step run; a time step counts as converged when "
-           "its force and the forces of all smaller steps are within %s of that value. *Accurate* applies "
-           "the same test against the analytic reference instead. A group run at fewer than %d time steps "
-           "is not enough to judge and sets neither the verdict nor the recommended step.%s "
-           "Regenerate: `python -m analysis convergence %s --tolerance %g`."
-           % (percent(tolerance), conv_mod.MIN_DT_TO_JUDGE,
-              " The paper claims 2 % of the Rayleigh step is needed with JKR and 2.5 % with linear cohesion "
-              "(where EDEM suggests 10–40 %)." if paper else "", reduced_shown, tolerance), ""]
-    if table is None or table.empty:
-        return out + ["No group of usable runs: convergence not tested.", ""]
-    out += differences.convergence_sentences(convergence_summary, paper) + [""]
-    if recommendations:
-        out += list(recommendations) + [""]
-    rows = [[r["law"], r["protocol"], number(r["parameter"]), r["breakoff"] or "–", r["group"] or "", r["n_dt"],
-             number(r["converged_force_N"]), number(r["reference_force_N"]), _signed(r["converged_error_vs_reference"]),
-             percent(r["largest_converged_dt_fraction"]), percent(r["first_divergent_dt_fraction"]),
-             percent(r["largest_accurate_dt_fraction"]), r.get("verdict") or "–"] for r in table.to_dict("records")]
-    out += [markdown_table(["law", "protocol", "parameter", "break-off", "other keys", "steps run",
-                            "F at smallest step [N]", "reference [N]", "error vs reference",
-                            "largest converged step", "first step out of band", "largest accurate step",
-                            "verdict"], rows), ""]
-    return out
-
-
-def _plot_command(name, reduced_shown, fig_dir_shown, cal_shown, runs_shown):
-    cmd = "python -m analysis plot %s --out %s --only %s" % (reduced_shown, fig_dir_shown, name)
-    if name == "calibration" and cal_shown:
-        cmd += " --calibration %s" % cal_shown
-    if name == "force_overlap" and runs_shown:
-        cmd += " --runs %s" % runs_shown
-    return cmd
-
-
-def strain_note(strain, census=None):
-    """The lines under the force-overlap figure: each representative run's small-strain ratios
-    (analysis.findings.strain.strain_of_runs) and, from ``census``
-    (analysis.findings.strain.small_strain_census), how many usable runs lie outside the range."""
-    if not strain:
-        return []
-    rows = [[x["run_id"], x["law"], number(x["parameter"]), percent(x["dt_fraction"]), number(x["a0_over_R"], 3),
-             number(x["max_overlap_over_R"], 3), "**outside**" if x["outside"] else "within"] for x in strain]
-    out = ["The runs shown and their strain: a₀/R, a₀ the JKR contact radius at zero overlap, (4πγR\\*²/E\\*)^(1/3), "
-           "and δ_max/R, the largest overlap of the run, over the particle radius R. Small-strain contact theory "
-           "needs both below %g; the representative parameter is the median of those whose runs all are (of all "
-           "parameters if none is), and a run outside the range is flagged in the figure."
-           % SMALL_STRAIN_RATIO, "",
-           markdown_table(["run", "law", "parameter", "step", "a₀/R", "δ_max/R", "small strain"], rows), ""]
-    n_out = sum(1 for x in strain if x["outside"])
-    if n_out:
-        out += ["%d of the %d runs shown lie outside the small-strain range: no run of their law is within it."
-                % (n_out, len(strain)), ""]
-    flagged = ["%s: %d of %d (parameter %s and above)" % (law_name(law), n, total, number(first))
-               for law, (n, total, first) in (census or {}).items() if n]
-    if census:
-        out += ["Usable runs outside the small-strain range: %s." % ("; ".join(flagged) if flagged else "none"), ""]
-    return out
-
-
-_PAPER_REFERENCE = re.compile(r"([;,] | )\(?(cf\. )?(the )?paper's (Fig\. \w+|2 %)\)?")
-
-
-def own_title(text):
-    """A figure title or caption without its reference to the paper's figures (another material)."""
-    return _PAPER_REFERENCE.sub("", text).replace(" ()", "").replace(" , ", ", ").strip()
-
-
-#: Fig 3's heading and the words of its caption that state its time step (the caption's other
-#: words are analysis.figures.CAPTIONS'): the step is the one drawn, not the paper's 2 %.
-FIG3_HEADING = "JKR at %s, with the targets (paper's Fig. 3)"
-FIG3_CAPTION_STEP = "at a time step of 2 % of the Rayleigh step"
-
-
-def fig3_heading_and_caption(name, step_words, paper=True, paper_step=PAPER_FIG3_DT_FRACTION):
-    """(heading, caption) of Fig 3 (``name``: fig3 or fig3_paper) at the time step it draws,
-    ``step_words`` (analysis.figures.paper.fig3_step_words: '2.5 % of the Rayleigh step'); for the
-    paper's material, where the step drawn is not the paper's, the heading says it is the nearest run."""
-    heading = FIG3_HEADING % step_words
-    if paper and not step_words.startswith(percent(paper_step) + " "):
-        heading += ", the step run nearest the paper's %s" % percent(paper_step)
-    if name.endswith("_paper"):
-        heading += ", under the paper's conditions"
-    caption = CAPTIONS.get(name, CAPTIONS["fig3"]).replace(FIG3_CAPTION_STEP, "at a time step of " + step_words)
-    return heading, caption
-
-
-def figures(figure_paths, results_dir, reduced_shown, cal_shown, runs_shown, notes=None, paper=True, captions=None,
-            headings=None):
-    """Each figure (``{name: [png, pdf]}``) as an image relative to ``results_dir``, under its
-    heading (``headings`` {name: text} first, else :data:`FIGURE_TITLES`), with its caption
-    (``captions`` {name: text} first, else analysis.figures.CAPTIONS; without the paper's figure
-    numbers for another material), the lines of ``notes`` ({name: [Markdown lines]}) and the
-    command that redraws it."""
-    out = ["## Figures", ""]
-    if not figure_paths:
-        return out + ["No figures were made.", ""]
-    fig_dirs = [os.path.dirname(p[0]) for p in figure_paths.values() if p]
-    fig_dir_shown = command_path(fig_dirs[0]) if fig_dirs else "results/figures"
-    for name, paths in figure_paths.items():
-        heading = (headings or {}).get(name) or FIGURE_TITLES.get(name, name)
-        out += ["### %s" % (heading if paper else own_title(heading)), ""]
-        png = [p for p in paths or [] if p.endswith(".png")]
-        if not png:
-            out += ["Not drawn: this data set has no usable data for it.", ""]
-            continue
-        cap = (captions or {}).get(name) or CAPTIONS.get(name, name)
-        cap = cap if paper else own_title(cap)
-        pdf = [p for p in paths if p.endswith(".pdf")]
-        out += ["![%s](%s)" % (cap, relative_path(png[0], results_dir).replace(os.sep, "/")), "",
-                "%s%s" % (cap, (" PDF: `%s`." % relative_path(pdf[0], results_dir).replace(os.sep, "/")) if pdf else ""),
-                ""] + list((notes or {}).get(name) or [])
-        out += ["Regenerate: `%s`" % _plot_command(name, reduced_shown, fig_dir_shown, cal_shown, runs_shown), ""]
-    return out
 
 
 def extra(sections):
