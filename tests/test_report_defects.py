@@ -1,7 +1,8 @@
 """The report of another powder has no leftovers (issue 17, section 4), without YADE:
 
-- Fig 3's heading, caption and figure title state the time step drawn (the run nearest the
-  paper's 2 %), here 2.5 %, and another material's report does not claim the paper's 2 %;
+- Fig 3 draws the time step run at the most surface energies (ties: the nearest to the paper's
+  2 %), here 5 % and not the time-step check's one point at 2.5 %; its heading, caption and
+  figure title state that step, and another material's report does not claim the paper's 2 %;
 - the recommended step's stability limit is this material's (the stability map's entry at the
   file's own values, else its runs' linearised limit), not the map's worst line;
 - the calibration figure's force axis, spanning less than a decade, has labelled ticks;
@@ -35,9 +36,11 @@ from analysis.report import figures_section  # noqa: E402
 from analysis.report.from_results import convergence_findings  # noqa: E402
 
 #: The template powder's sweep as the issue met it: Fig 3's surface energies at 5 % and 10 % of
-#: the Rayleigh step and one at 2.5 % (the time-step group): the nearest to the paper's 2 % is 2.5 %.
+#: the Rayleigh step and one at 2.5 % (the time-step check).  5 % and 10 % tie with two surface
+#: energies each; of the two, 5 % is the nearer to the paper's 2 %.
 GAMMAS = (0.005, 0.01)
-DT_DRAWN = 0.025
+DT_CHECK = 0.025
+DT_DRAWN = 0.05
 
 
 @pytest.fixture(scope="module")
@@ -51,7 +54,7 @@ def powder(tmp_path_factory):
     for g in GAMMAS:
         for dt in (0.05, 0.1):
             write_run(runs, "jkr_g%g_dt%g" % (g, dt), "jkr", parameter=g, dt_fraction=dt, extra_params=LIMESTONE)
-    write_run(runs, "jkr_g%g_dt%g" % (GAMMAS[0], DT_DRAWN), "jkr", parameter=GAMMAS[0], dt_fraction=DT_DRAWN,
+    write_run(runs, "jkr_g%g_dt%g" % (GAMMAS[0], DT_CHECK), "jkr", parameter=GAMMAS[0], dt_fraction=DT_CHECK,
               extra_params=LIMESTONE)
     df = reduce.reduce_runs(runs)
     with warnings.catch_warnings(), style.only_formats(["png"]):
@@ -78,11 +81,12 @@ def _captured(monkeypatch, module, attribute="save"):
 def test_fig3_heading_and_caption_name_the_step_drawn(powder):
     steps = paper_fig.fig3_time_steps(powder["df"], powder["params"])
     assert steps == {"pulloff": pytest.approx(DT_DRAWN)}, \
-        "Fig 3 draws the run nearest the paper's 2 %%: 2.5 %% (of 2.5, 5, 10 %%); got %r" % steps
+        ("Fig 3 draws the step of the most surface energies, ties to the nearest of 2 %%: 5 %% (2 at 5 and "
+         "10 %%, 1 at 2.5 %%); got %r" % steps)
     md = powder["md"]
-    assert "### JKR at 2.5 % of the Rayleigh step, with the targets\n" in md, \
-        "Fig 3's heading names the 2.5 %% drawn; headings: %s" % [ln for ln in md.splitlines() if ln.startswith("### JKR")]
-    assert "at a time step of 2.5 % of the Rayleigh step" in md, "Fig 3's caption names 2.5 %"
+    assert "### JKR at 5 % of the Rayleigh step, with the targets\n" in md, \
+        "Fig 3's heading names the 5 %% drawn; headings: %s" % [ln for ln in md.splitlines() if ln.startswith("### JKR")]
+    assert "at a time step of 5 % of the Rayleigh step" in md, "Fig 3's caption names 5 %"
     assert " 2 % " not in md.replace("2.5 %", ""), \
         "another material's report claims no 2 %%: %s" % [ln[:100] for ln in md.splitlines() if " 2 % " in ln]
 
@@ -91,15 +95,19 @@ def test_fig3_title_names_the_step_drawn(powder, monkeypatch, tmp_path):
     kept = _captured(monkeypatch, paper_fig)
     paper_fig.fig3(powder["df"], str(tmp_path), powder["params"])
     title = kept[0]._suptitle.get_text()
-    assert "at 2.5 % of the Rayleigh step" in title and "paper's time step" not in title, \
-        "the title states the 2.5 %% drawn, not 'the paper's time step': %r" % title
+    assert "at 5 % of the Rayleigh step" in title and "paper's time step" not in title, \
+        "the title states the 5 %% drawn, not 'the paper's time step': %r" % title
+    panel = kept[0].axes[0]
+    assert len(panel.get_lines()[0].get_xdata()) == len(GAMMAS), \
+        "the panel draws the sweep's %d surface energies, not the time-step check's one; got %r" % (
+            len(GAMMAS), list(panel.get_lines()[0].get_xdata()))
     assert "paper" not in title, "another material's Fig 3 title cites no paper: %r" % title
 
 
-def test_paper_material_heading_says_the_step_is_the_nearest():
+def test_paper_material_heading_says_why_the_step_is_not_the_papers():
     heading, caption = figures_section.fig3_heading_and_caption("fig3", "2.5 % of the Rayleigh step", paper=True)
     assert heading == ("JKR at 2.5 % of the Rayleigh step, with the targets (paper's Fig. 3), the step run "
-                       "nearest the paper's 2 %"), heading
+                       "at the most surface energies, not the paper's 2 %"), heading
     heading, _ = figures_section.fig3_heading_and_caption("fig3", "2 % of the Rayleigh step", paper=True)
     assert heading == "JKR at 2 % of the Rayleigh step, with the targets (paper's Fig. 3)", heading
 
@@ -199,3 +207,21 @@ def test_another_materials_fig3_draws_no_paper_eq8_line(powder, monkeypatch, tmp
     labels = [t.get_text() for ax in kept[0].axes if ax.get_legend() for t in ax.get_legend().get_texts()]
     assert any("3\\pi" in l or "3π" in l for l in labels), "the analytic F_c line expected in %s" % labels
     assert not any("eq (8)" in l for l in labels), "no paper's eq (8) line for another material; got %s" % labels
+
+
+def test_paper_material_fig3_keeps_the_papers_step(tmp_path):
+    """The default study's grid shape: the surface-energy sweep at 1, 2, 5, 20 and 40 % of the
+    Rayleigh step, one more surface energy (the break-off sweep's) at 2 % and 20 %, and 170 J/m2
+    alone at 2.5 % and 10 % (the time-step sweep).  2 % and 20 % tie with the most surface
+    energies; 2 % is the paper's own, so Fig 3 stays at 2 %, as before the rule counted them."""
+    runs = str(tmp_path / "runs")
+    for dt in (0.01, 0.02, 0.05, 0.2, 0.4):
+        for g in (1e-3, 0.1, 170.0):
+            write_run(runs, "jkr_g%g_dt%g" % (g, dt), "jkr", parameter=g, dt_fraction=dt)
+    for dt in (0.02, 0.2):
+        write_run(runs, "jkr_g0.05_dt%g" % dt, "jkr", parameter=0.05, dt_fraction=dt)
+    for dt in (0.025, 0.1):
+        write_run(runs, "jkr_g170_dt%g" % dt, "jkr", parameter=170.0, dt_fraction=dt)
+    steps = paper_fig.fig3_time_steps(reduce.reduce_runs(runs), params_mod.load(None))
+    assert steps == {"pulloff": pytest.approx(0.02)}, \
+        "the paper's beads: 2 %% (4 surface energies, tied with 20 %%, nearer to 2 %%); got %r" % steps

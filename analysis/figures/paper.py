@@ -290,14 +290,20 @@ def fig2b(df, out_dir, params=None, gamma=PAPER_FIG2B_GAMMA, tolerance=1e-2, nam
 
 
 def fig3_time_steps(df, params=None, dt_fraction=PAPER_FIG3_DT_FRACTION):
-    """{protocol: the dt fraction :func:`fig3` draws}: per protocol, the fraction run nearest
-    ``dt_fraction`` (the paper's 2 %) among the usable JKR runs; {} when there are none.  The
-    report names these in Fig 3's heading and caption."""
+    """{protocol: the dt fraction :func:`fig3` draws}: per protocol, of the usable JKR runs (the
+    main break-off convention), the dt fraction at which the most surface energies were run, so
+    that the panel shows the user's surface-energy sweep and not a time-step check's one point;
+    among ties the one nearest ``dt_fraction`` (the paper's 2 %, in log).  {} when there are no
+    such runs.  The report names these in Fig 3's heading and caption."""
     runs = _main_jkr_runs(df, params)
     if runs is None:
         return {}
     good, protos = runs[0], runs[-1]
-    return {proto: nearest(good[good["protocol"] == proto]["dt_fraction"], dt_fraction) for proto in protos}
+    out = {}
+    for proto in protos:
+        n_gamma = good[good["protocol"] == proto].groupby("dt_fraction")["parameter"].nunique()
+        out[proto] = nearest([float(d) for d in n_gamma[n_gamma == n_gamma.max()].index], dt_fraction)
+    return out
 
 
 def fig3_step_words(steps):
@@ -311,7 +317,8 @@ def fig3_step_words(steps):
 
 @styled
 def fig3(df, out_dir, params=None, dt_fraction=PAPER_FIG3_DT_FRACTION, name="fig3"):
-    """JKR at dt = 2 % of dt_R (or the nearest dt run, named in the title): pull-off force against
+    """JKR at the time step of :func:`fig3_time_steps` (the one of the most surface energies run,
+    ties to the nearest of the paper's 2 % of dt_R; named in the title): pull-off force against
     surface energy with the targets F_vdW,1 and F_vdW,2; one panel per protocol."""
     runs = _main_jkr_runs(df, params)
     if runs is None:

@@ -138,8 +138,9 @@ def _material_sections(df, p, E, Rs, table, summary, seed, params, paper, comman
 
 
 def _fig3_words(df, p, paper, figures):
-    """({name: caption}, {name: heading}) of Fig 3 (and of fig3_paper) at the time step it draws:
-    the run nearest the paper's 2 % in the same runs as analysis.figures.make_all_figures gives it."""
+    """({name: caption}, {name: heading}) of Fig 3 (and of fig3_paper) at the time step it draws
+    (analysis.figures.paper.fig3_time_steps: the step run at the most surface energies, ties to the
+    nearest of the paper's 2 %) in the same runs as analysis.figures.make_all_figures gives it."""
     captions, headings = {}, {}
     if df is None or not len(df):
         return captions, headings

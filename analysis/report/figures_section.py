@@ -79,11 +79,12 @@ FIG3_CAPTION_STEP = "at a time step of 2 % of the Rayleigh step"
 
 def fig3_heading_and_caption(name, step_words, paper=True, paper_step=PAPER_FIG3_DT_FRACTION):
     """(heading, caption) of Fig 3 (``name``: fig3 or fig3_paper) at the time step it draws,
-    ``step_words`` (analysis.figures.paper.fig3_step_words: '2.5 % of the Rayleigh step'); for the
-    paper's material, where the step drawn is not the paper's, the heading says it is the nearest run."""
+    ``step_words`` (analysis.figures.paper.fig3_step_words: '5 % of the Rayleigh step'); for the
+    paper's material, where the step drawn is not the paper's, the heading says why (the rule of
+    analysis.figures.paper.fig3_time_steps: the step run at the most surface energies)."""
     heading = FIG3_HEADING % step_words
     if paper and not step_words.startswith(percent(paper_step) + " "):
-        heading += ", the step run nearest the paper's %s" % percent(paper_step)
+        heading += ", the step run at the most surface energies, not the paper's %s" % percent(paper_step)
     if name.endswith("_paper"):
         heading += ", under the paper's conditions"
     caption = CAPTIONS.get(name, CAPTIONS["fig3"]).replace(FIG3_CAPTION_STEP, "at a time step of " + step_words)
