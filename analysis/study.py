@@ -124,7 +124,10 @@ def _run_study(p, results_dir, jobs, force, runner_mode, stream, out, tolerance,
     write_calibration(cal, where["calibration"])
     stream.write(calibrate.format_calibration(cal) + "\n")
 
-    if unc.distributions(p):   # only then: the default study (no sd / interval) writes what it did before
+    # only then: the default study (no sd / interval) writes what it did before.  A record an earlier
+    # parameter file left is not removed: the report (and the export) ignore it, with a warning,
+    # as it was not made from these inputs (analysis.records.uncertainty_record.read_current)
+    if unc.distributions(p):
         step("uncertainty of the calibrated parameters (the inputs' sd / interval, %d samples)" % unc.DEFAULT_SAMPLES)
         _uncertainty_step(p, cal, results_dir, stream)
 
@@ -177,13 +180,16 @@ def uncertainty_result(p, cal=None, n=unc.DEFAULT_SAMPLES, seed=unc.DEFAULT_SEED
 
 
 def write_uncertainty(result, p, results_dir):
-    """Write ``results_dir``/uncertainty.json (without the samples) and its figure; returns the
-    paths written.  The caller holds the folder's lock and has claimed its parameter set."""
+    """Write ``results_dir``/uncertainty.json (without the samples, with what it was made from:
+    analysis.findings.uncertainty.made_from, against which the report and the export check it) and
+    its figure; returns the paths written.  The caller holds the folder's lock and has claimed its
+    parameter set."""
     from analysis.figures import uncertainty as fig
     os.makedirs(results_dir, exist_ok=True)
     paths = fig.plot(result, results_dir)
     record = {k: v for k, v in result.items() if not k.startswith("_")}
     record["params"] = p.path
+    record["made_from"] = unc.made_from(p)
     path = unc.record_path(results_dir)
     atomic_write_json(path, record)
     return [path] + list(paths or [])

@@ -8,8 +8,10 @@ their percentiles; a one-at-a-time table moves each input alone to -1 sd / +1 sd
 interval's ends) and gives the relative change of gamma and k.  docs/physics.md#uncertainty.
 
 The band (p2.5, p50, p97.5) of each law's parameter per target is stored in the record
-(``uncertainty.json`` of a results folder, under ``band``); :func:`read_band` is the one reader of
-it for the report and the export.  An interval is sampled as uniform (a normal around the value
+(``uncertainty.json`` of a results folder, under ``band``, with what it was made from under
+``made_from``: :func:`made_from`); :func:`read_band` is the one reader of it for the report and the
+export: given the parameters, it ignores (with a one-line warning) a record made from other inputs
+(analysis.records.uncertainty_record.read_current).  An interval is sampled as uniform (a normal around the value
 for an sd): :func:`distribution_lines` says so per input, :func:`median_warnings` warns where the
 p50 moved away from the calibrated value by more than its numerical bracketing.
 """
@@ -20,7 +22,9 @@ import numpy as np
 from analysis.config.uncertainty_fields import UNCERTAIN_KEYS
 from analysis.errors import InputValueError
 from analysis.physics import contact, inverse, jkr, linear_cohesion, targets
+from analysis.records import uncertainty_record as record_mod
 from analysis.records.uncertainty_record import record_path, read_uncertainty_record  # noqa: F401 - record_path for callers
+from analysis.run import identity
 
 PERCENTILES = (2.5, 16.0, 50.0, 84.0, 97.5)
 DEFAULT_SAMPLES = 10000
@@ -267,11 +271,33 @@ def band_of(pct, R_eff):
     return out
 
 
-def read_band(results_dir):
-    """The band of ``results_dir``'s uncertainty record: {law: {target: (p2.5, p50, p97.5)}}
-    (laws jkr, linear, dmt; targets F_vdW1, F_vdW2), or None when the folder has no record.  A
-    record written before the band was stored gives its jkr and linear bands from the percentiles."""
-    record = read_uncertainty_record(results_dir)
+#: The parameters the propagation reads besides the uncertain inputs (quantities: R, nu;
+#: preload_check: the study's preload): with UNCERTAIN_KEYS, the values a record is checked on.
+READ_KEYS = ("particle.radius_m", "particle.poisson_ratio", "simulation.preload_kind", "simulation.preload_value")
+
+
+def made_from(p):
+    """What a record made from resolved params ``p`` was made from (its ``made_from`` entry,
+    analysis.records.uncertainty_record.made_from): the parameter set's hash (analysis.run.identity),
+    the values the propagation reads and the file's sd / interval (without a --porosity-range
+    override: a record made with one still belongs to the same file)."""
+    return record_mod.made_from(identity.digest(identity.identity(p)),
+                                {k: p[k] for k in UNCERTAIN_KEYS + READ_KEYS}, distributions(p))
+
+
+def current_record(results_dir, p, stream=None):
+    """The uncertainty record of ``results_dir`` if it was made from ``p``'s values and sd /
+    interval; None without one, and None with a one-line warning on ``stream`` (stderr) naming the
+    file when it was made from other inputs.  ``p`` None: the record unchecked."""
+    if p is None:
+        return read_uncertainty_record(results_dir)
+    return record_mod.read_current(results_dir, made_from(p), stream)
+
+
+def band_of_record(record):
+    """The band of an uncertainty record: {law: {target: (p2.5, p50, p97.5)}} (laws jkr, linear,
+    dmt; targets F_vdW1, F_vdW2), None for no record.  A record written before the band was
+    stored gives its jkr and linear bands from the percentiles."""
     if record is None:
         return None
     band = record.get("band")
@@ -284,9 +310,17 @@ def read_band(results_dir):
             for law, by_target in band.items()}
 
 
-def read_warnings(results_dir):
-    """The p50 warnings of ``results_dir``'s uncertainty record (:func:`median_warnings`), [] without."""
-    return list((read_uncertainty_record(results_dir) or {}).get("warnings") or [])
+def read_band(results_dir, p=None, stream=None):
+    """The band of ``results_dir``'s uncertainty record (:func:`band_of_record`), None when the
+    folder has none or, given the resolved params ``p``, when the record was made from other
+    inputs (:func:`current_record`: one warning line on ``stream``)."""
+    return band_of_record(current_record(results_dir, p, stream))
+
+
+def read_warnings(results_dir, p=None, stream=None):
+    """The p50 warnings of ``results_dir``'s uncertainty record (:func:`median_warnings`), [] without
+    one (or, given ``p``, without a current one: :func:`current_record`)."""
+    return list((current_record(results_dir, p, stream) or {}).get("warnings") or [])
 
 
 def distribution_lines(p, dists):

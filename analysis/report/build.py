@@ -22,7 +22,7 @@ from analysis.figures.paper import fig3_step_words, fig3_time_steps
 from analysis.findings.ablation import split_conditions
 from analysis.findings.seed import seed_analysis
 from analysis.findings.selection import fig2b_choice
-from analysis.findings.uncertainty import read_band, read_warnings
+from analysis.findings import uncertainty as unc
 from analysis.findings.strain import small_strain_census, strain_of_runs
 from analysis.physics import references
 from analysis.records.calibration import load_calibration
@@ -102,12 +102,15 @@ def build_markdown(results_dir, reduced_df, calibration, convergence, figures, p
     rec = material.recommendation_lines(summary, results_dir, df) + sections.constant_speed_lines(cal)
     md = sections.title(len(df) if df is not None else 0, reduced_shown, paper,
                         params.get("material.name") or p.get("material.name"))
-    band = read_band(results_dir)   # None unless the folder holds an uncertainty record
+    # the folder's uncertainty record, if made from these parameters (else ignored, with a warning)
+    unc_record = unc.current_record(results_dir, params)
+    band = unc.band_of_record(unc_record)
     md += sections.summary(cal, summary, tolerance, seed, E, Rs, paper, rec, band=band)
     md += sections.runs(df, runs_shown, reduced_shown)
     md += sections.parameters(params, df, paper)
     md += sections.targets(p, E, Rs, s["radius_m"], paper, popt)
-    md += sections.calibration(cal, Rs, cal_shown, paper, popt, band=band, band_warnings=read_warnings(results_dir))
+    md += sections.calibration(cal, Rs, cal_shown, paper, popt, band=band,
+                                band_warnings=(unc_record or {}).get("warnings") or ())
     md += tabor_section.tabor(cal, df, p, E, Rs, paper)
     md += timestep_section.convergence(table, summary, tolerance, reduced_shown, paper, rec)
     report_cmd = "python -m analysis report %s --results %s%s%s" % (
