@@ -24,7 +24,9 @@ def errors_of(*args, **kw):
 
 def test_default_file_is_valid_and_complete():
     p = params.load()
-    assert set(p) == set(params.SCHEMA), "every schema key must be resolved"
+    assert set(p) | set(p.wall) == set(params.SCHEMA), "every schema key must be resolved (the wall section apart)"
+    assert set(p.wall) == {k for k in params.SCHEMA if k.startswith("wall.")} and not any(p.wall.values()), \
+        "the wall keys are kept out of the run parameters, all null by default"
     assert p["particle.radius_m"] == 50e-6
     assert p["material.porosity"] == 0.2986
 

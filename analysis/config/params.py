@@ -27,8 +27,8 @@ except ImportError:  # pragma: no cover - reported by the CLI with the install c
     yaml = None
 
 from analysis.config.plausibility import ALLOW_IMPLAUSIBLE, problem as _implausible, switch as _switch
-from analysis.config.schema import (_REQ, PRELOAD_KINDS, SCHEMA, SPEED_SCHEDULES, Spec,  # noqa: F401 (re-exported)
-                                    schema_lines)
+from analysis.config.schema import (_REQ, EXPORT_ONLY_SECTIONS, PRELOAD_KINDS, SCHEMA, SPEED_SCHEDULES,  # noqa: F401
+                                    Spec, schema_lines, wall_problems)
 
 from analysis.paths import PARAMS_DIR, ROOT, require_source_tree  # noqa: F401  (ROOT: re-exported for the tests)
 from analysis.physics.catalogue import LAWS, PROTOCOLS  # noqa: F401  (re-exported: the CLI's choices)
@@ -274,10 +274,16 @@ def load(path=None, overrides=(), profile=None):
             else:
                 values[key] = spec.default
                 provenance[key] = {"unit": spec.unit, "source": "default", "note": None}
+    # export-only sections (the user's wall) change no run: out of the run parameters, so that run
+    # ids, the results folder's identity and the summaries do not see them
+    wall = {k: values.pop(k) for k in list(values) if k.split(".")[0] in EXPORT_ONLY_SECTIONS}
+    errors.extend("%s: %s" % (path, line) for line in wall_problems(wall))
     if errors:
         raise ParamsError(errors)
-    return Params(values, provenance, os.path.abspath(path), extra.get("profile", profile or "default"),
-                  extra.get("sweeps") or {}, list(overrides))
+    out = Params(values, provenance, os.path.abspath(path), extra.get("profile", profile or "default"),
+                 extra.get("sweeps") or {}, list(overrides))
+    out.wall = wall
+    return out
 
 
 class Params(dict):
@@ -290,6 +296,8 @@ class Params(dict):
         self.profile = profile
         self.sweeps = sweeps
         self.overrides = list(overrides)
+        #: the export-only wall section, {wall.* key: value or None} (analysis.config.schema)
+        self.wall = {}
 
     def uncertainty(self, key):
         """("normal", sd) | ("uniform", low, high) | None: the uncertainty the file gives ``key``."""

@@ -132,6 +132,23 @@ SCHEMA = {
                                      plausible=(0.0, 1e3)),
     "dmt.plate_surface_energy_J_m2": Spec(float, "J/m2", _non_negative, None, "DMT plate surface energy (null: auto)", True,
                                            plausible=(0.0, 1e3)),
+    # The user's wall in their own DEM code (export only: analysis.config.params keeps these keys out
+    # of the run parameters, so no run id, results-folder identity or summary sees them;
+    # docs/physics.md#export).  All null: the export gives the test rig's plate value.
+    "wall.youngs_modulus_Pa": Spec(float, "Pa", _positive, None, "export only: your wall's Young's modulus (with "
+                                   "wall.poisson_ratio and one wall parameter below)", True, plausible=(1e5, 1e12)),
+    "wall.poisson_ratio": Spec(float, "-", _poisson, None, "export only: your wall's Poisson's ratio", True),
+    "wall.surface_energy_J_m2": Spec(float, "J/m2", _positive, None,
+                                     "export only: particle-wall surface energy gamma per surface (jkr, dmt; our "
+                                     "convention: JKR pull-off 3 pi gamma R on a flat wall, DMT 4 pi gamma R)", True,
+                                     plausible=(1e-6, 1e3)),
+    "wall.energy_density_J_m3": Spec(float, "J/m3", _non_negative, None,
+                                     "export only: particle-wall cohesion energy density k (linear; eqs 9-10 with "
+                                     "R* = R)", True, plausible=(0.0, 1e10)),
+    "wall.same_as_particle": Spec(str, "-", _choice(("on", "off")), None,
+                                  "export only: on (YAML true): the same material pair, the wall contact takes the "
+                                  "calibrated particle-particle gamma or k, with the wall's E, nu in E*; instead of "
+                                  "the two keys above", True),
     # One run.
     "simulation.law": Spec(str, "-", _choice(LAWS), "jkr", "contact law: jkr, linear, dmt or hertz"),
     "simulation.protocol": Spec(str, "-", _choice(PROTOCOLS), "pulloff", "protocol: pulloff, seed or kinematic"),
@@ -247,6 +264,30 @@ SCHEMA = {
                                        "per-run wall-clock limit beside the step cap: the run ends with outcome "
                                        "wall-time, no force (checked every 1024 steps); null: none", True),
 }
+
+
+#: Sections that change no run: kept out of the resolved run parameters (analysis.config.params
+#: puts them into ``Params.wall``), so that run ids, the results folder's identity
+#: (analysis.run.identity) and the summaries' parameters are those of the runs alone.
+EXPORT_ONLY_SECTIONS = ("wall",)
+WALL_PARAMETER_KEYS = ("wall.surface_energy_J_m2", "wall.energy_density_J_m3")
+
+
+def wall_problems(wall):
+    """The problems of a resolved wall section ({key: value}, None = not given), one line each."""
+    given = {k: v for k, v in wall.items() if v is not None and not (k == "wall.same_as_particle" and v == "off")}
+    if not given:
+        return []
+    out = ["wall.%s: missing (a wall section needs wall.youngs_modulus_Pa and wall.poisson_ratio)" % k.split(".")[1]
+           for k in ("wall.youngs_modulus_Pa", "wall.poisson_ratio") if wall.get(k) is None]
+    own = [k for k in WALL_PARAMETER_KEYS if wall.get(k) is not None]
+    if wall.get("wall.same_as_particle") == "on" and own:
+        out.append("wall.same_as_particle = on with %s: give either the same material pair or the wall's own "
+                   "value, not both" % ", ".join(own))
+    elif wall.get("wall.same_as_particle") != "on" and not own:
+        out.append("wall: give wall.surface_energy_J_m2 (jkr, dmt) and/or wall.energy_density_J_m3 (linear), or "
+                   "wall.same_as_particle: true")
+    return out
 
 
 def schema_lines():

@@ -11,7 +11,7 @@ import math
 
 from analysis.errors import InputValueError
 from analysis.findings.uncertainty import study_preload_overlap
-from analysis.physics import contact, dmt, inverse, linear_cohesion, references
+from analysis.physics import contact, dmt, inverse, jkr, linear_cohesion, references
 from analysis.records.calibration import CONSTANT_SPEED_KEYS
 
 CODES = ("edem", "lammps", "liggghts", "yade")
@@ -30,13 +30,19 @@ def _jkr_to_dmt_sphere(x, ctx):
 
 
 def _dmt_facet(x, ctx):
-    """The DMT gamma giving the plate pull-off on a YADE facet, where R* = 2R/3."""
-    return inverse.dmt_surface_energy_for_force(ctx["plate_force_N"], dmt.yade_facet_effective_radius(ctx["R"]))
+    """The DMT gamma giving the wall pull-off on a YADE facet, where R* = 2R/3."""
+    return inverse.dmt_surface_energy_for_force(ctx["wall_force_N"], dmt.yade_facet_effective_radius(ctx["R"]))
 
 
 def _dmt_wall_plane(x, ctx):
-    """The DMT gamma giving the plate pull-off on a plane wall with R* = R (LAMMPS's wall)."""
-    return inverse.dmt_surface_energy_for_force(ctx["plate_force_N"], ctx["R"])
+    """The DMT gamma giving the wall pull-off on a plane wall with R* = R (LAMMPS's wall)."""
+    return inverse.dmt_surface_energy_for_force(ctx["wall_force_N"], ctx["R"])
+
+
+def _work_of_adhesion(x, ctx):
+    """LIGGGHTS's thornton_ning surfaceEnergy: its F_c = (3/2) pi gamma_s R* is JKR's with the work of
+    adhesion w = 2 gamma in gamma_s's place, so our per-surface gamma doubled."""
+    return 2.0 * x
 
 
 def _sjkr_pulloff(k, ctx):
@@ -87,7 +93,12 @@ CONVENTIONS = {
                        "4 pi gamma R*; the wall uses R* = R (YADE's facet 2R/3: the wall value differs)")],
     },
     "liggghts": {
-        "jkr": [],
+        "jkr": [_entry("pair_style gran model thornton_ning", "surfaceEnergy", "J/m2", _work_of_adhesion,
+                       _work_of_adhesion,
+                       "normal model thornton_ning (LIGGGHTS has no JKR cohesion model): its elastic branch is JKR "
+                       "with F_c = (3/2) pi gamma_s R* (R* = R on a wall), gamma_s the work of adhesion: 2x our "
+                       "gamma; coefficientYieldRatio 1 keeps it elastic (yield at a contact radius of R); no "
+                       "normal damping (the restitution acts on the tangential force only)")],
         "linear": [_entry("pair_style gran ... cohesion sjkr2", "cohesionEnergyDensity", "J/m3", _same, _same,
                           "A = 2 pi delta (2R*): eq (10) for two equal spheres (R* = R/2); on a wall LIGGGHTS 3.8 "
                           "gives eq (10)'s pi (2 R delta) too (measured by export --verify: the documented "
@@ -114,15 +125,60 @@ CONVENTIONS = {
 }
 
 
+#: Where the particle-wall value comes from: the test rig's plate, the user's wall with its own
+#: value, or the same material pair (the wall section of the parameter file, analysis.config.schema).
+WALL_SOURCES = ("rig", "own", "same")
+_WALL_KEY = {"jkr": "wall.surface_energy_J_m2", "dmt": "wall.surface_energy_J_m2", "linear": "wall.energy_density_J_m3"}
+
+
+def wall_material(p):
+    """(E [Pa], nu, source) of the body the particle meets at the wall: the user's wall when the
+    parameter file has a wall section, else the rig's plate."""
+    w = getattr(p, "wall", None) or {}
+    if w.get("wall.youngs_modulus_Pa") is None:
+        return p["plate.youngs_modulus_Pa"], p["plate.poisson_ratio"], "rig"
+    return w["wall.youngs_modulus_Pa"], w["wall.poisson_ratio"], ("same" if w.get("wall.same_as_particle") == "on"
+                                                                   else "own")
+
+
+def wall_contact(p, law, value):
+    """The particle-wall contact the export writes: {source, parameter (ours: per-surface gamma or
+    eq (9)'s k; None when the wall section gives none for ``law``), force_N (its analytic pull-off on a
+    flat wall, R* = R; None without a parameter), E_eff, note}."""
+    E_w, nu_w, source = wall_material(p)
+    if source == "rig":
+        values = dict(p)
+        values["%s.%s" % (law, references.law_parameter_name(law))] = value
+        ref = references.LawReference(values, law)
+        return {"source": source, "parameter": ref.plate_parameter, "force_N": ref.plate_reference_force_N,
+                "E_eff": references.contact_setup(p)["plate_effective_modulus_Pa"],
+                "note": "the test rig's plate value (pull-off %.6g N, simulation.plate_strength_factor = %g x the "
+                        "sphere's), not your wall's material: give a wall section in the parameter file for yours"
+                        % (ref.plate_reference_force_N, p["simulation.plate_strength_factor"])}
+    R = p["particle.radius_m"]
+    E_eff = contact.effective_modulus(p["particle.youngs_modulus_Pa"], p["particle.poisson_ratio"], E_w, nu_w)
+    R_eff = contact.effective_radius(R)   # a flat wall
+    x = value if source == "same" else p.wall.get(_WALL_KEY[law])
+    force = None
+    if x is not None:
+        force = {"jkr": lambda: jkr.JKRCurve(x, E_eff, R_eff).pulloff_force,
+                 "dmt": lambda: dmt.dmt_pulloff_force(x, R_eff),
+                 "linear": lambda: linear_cohesion.LinearCohesionCurve(x, E_eff, R_eff, R).largest_tensile_force(
+                     math.inf)}[law]()
+    what = ("the same material pair: the calibrated particle-particle value" if source == "same" else
+            "your wall's own %s" % _WALL_KEY[law])
+    note = ("your wall (E = %.4g Pa, nu = %g), %s; analytic pull-off on a flat wall %s" % (
+        E_w, nu_w, what, "%.6g N" % force if force is not None else "-") if x is not None else
+        "your wall section gives no %s for the %s law: no wall value" % (_WALL_KEY[law], law))
+    return {"source": source, "parameter": x, "force_N": force, "E_eff": E_eff, "note": note}
+
+
 def _context(p, law, value, force_N):
-    """Contact set-up and the plate value of the calibrated law (references.LawReference)."""
+    """Contact set-up and the particle-wall contact of the calibrated law (:func:`wall_contact`)."""
     s = references.contact_setup(p)
-    values = dict(p)
-    values["%s.%s" % (law, references.law_parameter_name(law))] = value
-    ref = references.LawReference(values, law)
+    wall = wall_contact(p, law, value)
     return {"R": s["radius_m"], "R_eff": s["sphere_effective_radius_m"], "E_eff": s["sphere_effective_modulus_Pa"],
-            "force_N": force_N, "plate_value": ref.plate_parameter,
-            "plate_force_N": ref.plate_reference_force_N}
+            "force_N": force_N, "wall": wall, "wall_parameter": wall["parameter"], "wall_force_N": wall["force_N"]}
 
 
 def warnings_for(p, law, value, ctx, material_modulus_Pa=None):
@@ -162,7 +218,10 @@ def warnings_for(p, law, value, ctx, material_modulus_Pa=None):
 def export_rows(calibration, p, code, material_modulus_Pa=None):
     """One row per calibrated (law, target) and code entry: code, law, target, model, parameter,
     value, unit, wall_value, convention, warnings, ours (our value), target_force_N,
-    wall_target_force_N (the plate's) and the result's constant_speed_* keys."""
+    wall_target_force_N (the analytic sphere-wall pull-off of the wall value: the rig's plate, or the
+    user's wall of the parameter file's wall section), wall_source (WALL_SOURCES), wall_note,
+    wall_ours (our wall parameter), wall_youngs_modulus_Pa, wall_poisson_ratio and the result's
+    constant_speed_* keys."""
     if code not in CODES:
         raise InputValueError("unknown code %r (choose %s)" % (code, ", ".join(CODES)))
     if material_modulus_Pa is not None and not (math.isfinite(material_modulus_Pa) and material_modulus_Pa > 0):
@@ -179,13 +238,18 @@ def export_rows(calibration, p, code, material_modulus_Pa=None):
                          "warnings": ["%s has no built-in %s law" % (code, law)]})
             continue
         speed = {k: r[k] for k in CONSTANT_SPEED_KEYS if k in r}
+        wall = ctx["wall"]
+        E_w, nu_w, _ = wall_material(p)
         for e in entries:
+            has_wall = e["wall"] is not None and wall["parameter"] is not None
             rows.append(dict({"code": code, "law": law, "target": r["target"], "model": e["model"],
                               "parameter": e["parameter"], "unit": e["unit"], "ours": value,
                               "value": e["sphere"](value, ctx),
-                              "wall_value": None if e["wall"] is None else e["wall"](ctx["plate_value"], ctx),
+                              "wall_value": e["wall"](wall["parameter"], ctx) if has_wall else None,
                               "convention": e["convention"], "warnings": warn, "target_force_N": r["target_force_N"],
-                              "wall_target_force_N": ctx["plate_force_N"]}, **speed))
+                              "wall_target_force_N": wall["force_N"] if has_wall else None,
+                              "wall_source": wall["source"], "wall_note": wall["note"], "wall_ours": wall["parameter"],
+                              "wall_youngs_modulus_Pa": E_w, "wall_poisson_ratio": nu_w}, **speed))
     return rows
 
 
@@ -202,6 +266,8 @@ def format_rows(rows):
         out.append("  %s = %.6g %s (particle-particle)" % (x["parameter"], x["value"], x["unit"]))
         if x["wall_value"] is not None:
             out.append("  %s = %.6g %s (particle-wall)" % (x["parameter"], x["wall_value"], x["unit"]))
+        out.append("  wall: %s" % (x["wall_note"] if x["wall_value"] is not None or x["wall_source"] != "rig"
+                                   else "no documented wall area for this model: no wall value"))
         out.append("  convention: %s" % x["convention"])
         out.extend("  warning: " + w for w in x["warnings"])
     out.append("Conventions and their sources: docs/physics.md#export.")

@@ -20,6 +20,8 @@ import shutil
 import subprocess
 import tempfile
 
+from analysis.physics import contact
+
 #: {code: (executables to look for, how to install)}.
 EXECUTABLES = {
     "lammps": (("lmp", "lmp_serial"), "apt-get install -y lammps   (Debian 12: LAMMPS 20220106; or ./run_all.sh "
@@ -37,7 +39,7 @@ VERIFY_DT_S = 1.0e-3
 TARGET_RULE = ("recommended target: F_vdW1 (from the powder's own shear test: it carries the real contacts' "
                "roughness, which the smooth-sphere Hamaker estimate F_vdW2 ignores); F_vdW2 only without a "
                "shear test, as an upper estimate")
-LIGGGHTS_MODELS = ("sjkr2", "sjkr")
+LIGGGHTS_MODELS = ("sjkr2", "sjkr", "thornton_ning")
 
 
 def executable(code):
@@ -59,7 +61,7 @@ def supported(row):
         return False
     if row["code"] == "lammps":
         return row["law"] in ("jkr", "dmt")
-    return row["code"] == "liggghts" and row["law"] == "linear"
+    return row["code"] == "liggghts" and row["law"] in ("linear", "jkr")
 
 
 def _g(x):
@@ -79,10 +81,11 @@ def _comments(row, p):
     else:
         lines.append("# time step: the calibration record carries no constant-speed step (re-run calibrate)")
     if row.get("wall_value") is not None:
-        lines.append("# wall: the test rig's plate value (pull-off %.6g N, plate_strength_factor x the sphere's), "
-                     "not your wall's material" % row["wall_target_force_N"])
-    else:
+        lines.append("# wall: " + row["wall_note"])
+    elif row.get("wall_source", "rig") == "rig":
         lines.append("# wall: no documented wall area for this model: no wall line")
+    else:
+        lines.append("# wall: " + row["wall_note"] + " line")
     lines.append("# friction mu_s = 0: not part of this calibration (the pull-off is normal); set your own")
     lines.append("# " + TARGET_RULE)
     return lines
@@ -104,29 +107,41 @@ def lammps_block(row, p):
                                  "pair_coeff * * " + _lammps_model(p, row["law"], row["value"], E, nu)]
     if row.get("wall_value") is not None:
         lines.append("fix peer_wall all wall/gran granular %s zplane 0.0 NULL" % _lammps_model(
-            p, row["law"], row["wall_value"], p["plate.youngs_modulus_Pa"], p["plate.poisson_ratio"]))
+            p, row["law"], row["wall_value"], row["wall_youngs_modulus_Pa"], row["wall_poisson_ratio"]))
     return lines
+
+
+#: LIGGGHTS thornton_ning: the contact radius, in particle radii, at which it yields; 1 (a contact as
+#: wide as the particle) keeps the JKR branch elastic at every overlap the pull-off reaches.
+THORNTON_NING_YIELD_RATIO = 1.0
 
 
 def liggghts_block(row, p):
     model = row["model"].split()[-1]
     E, nu = p["particle.youngs_modulus_Pa"], p["particle.poisson_ratio"]
-    Ep, nup = p["plate.youngs_modulus_Pa"], p["plate.poisson_ratio"]
+    Ep, nup = row["wall_youngs_modulus_Pa"], row["wall_poisson_ratio"]
     e = p.get("simulation.restitution") or 1.0
     k, kw = row["value"], row.get("wall_value")
+    kw_ = _g(kw if kw is not None else 0.0)
+    if model == "thornton_ning":   # a normal model (LIGGGHTS has no JKR cohesion model)
+        material = ["fix m5 all property/global surfaceEnergy peratomtypepair 2 %s %s %s %s" % (_g(k), kw_, kw_, _g(0.0)),
+                    "fix m6 all property/global coefficientYieldRatio peratomtype %s %s" % (
+                        _g(THORNTON_NING_YIELD_RATIO), _g(THORNTON_NING_YIELD_RATIO))]
+        models = "model thornton_ning tangential history"
+    else:
+        material = ["fix m5 all property/global cohesionEnergyDensity peratomtypepair 2 %s %s %s %s" % (
+            _g(k), kw_, kw_, _g(0.0))]
+        models = "model hertz tangential history cohesion %s" % model
     lines = _comments(row, p) + [
         "# atom type 1: the particles, type 2: the wall; needs atom_style granular, communicate single vel yes",
         "fix m1 all property/global youngsModulus peratomtype %s %s" % (_g(E), _g(Ep)),
         "fix m2 all property/global poissonsRatio peratomtype %s %s" % (_g(nu), _g(nup)),
         "fix m3 all property/global coefficientRestitution peratomtypepair 2 %s" % " ".join([_g(e)] * 4),
-        "fix m4 all property/global coefficientFriction peratomtypepair 2 0 0 0 0",
-        "fix m5 all property/global cohesionEnergyDensity peratomtypepair 2 %s %s %s %s" % (
-            _g(k), _g(kw if kw is not None else 0.0), _g(kw if kw is not None else 0.0), _g(0.0)),
-        "pair_style gran model hertz tangential history cohesion %s" % model,
+        "fix m4 all property/global coefficientFriction peratomtypepair 2 0 0 0 0"] + material + [
+        "pair_style gran %s" % models,
         "pair_coeff * *"]
     if kw is not None:
-        lines.append("fix peer_wall all wall/gran model hertz tangential history cohesion %s primitive type 2 "
-                     "zplane 0.0" % model)
+        lines.append("fix peer_wall all wall/gran %s primitive type 2 zplane 0.0" % models)
     return lines
 
 
@@ -189,17 +204,32 @@ def run_scene(code, text, timeout_s=60):
 
 
 def verify(row, p):
-    """Run the block in its code: [{scene, force_N, target_N, relative}] (sphere-sphere, sphere-wall)."""
+    """Run the block in its code: [{scene, force_N, target_N, relative}] (sphere-sphere, and
+    sphere-wall where the block has a wall line: against the analytic pull-off of that wall, the
+    rig's plate or the parameter file's wall section, row["wall_target_force_N"])."""
     lines = block(row, p)
     ntypes = 1 if row["code"] == "lammps" else 2
-    E_eff = p["particle.youngs_modulus_Pa"] / (2.0 * (1.0 - p["particle.poisson_ratio"] ** 2))
+    R, E, nu = p["particle.radius_m"], p["particle.youngs_modulus_Pa"], p["particle.poisson_ratio"]
     out = []
-    scenes = [("sphere-sphere", True, row["target_force_N"], p["particle.radius_m"] / 2.0)]
+    scenes = [("sphere-sphere", True, row["target_force_N"], contact.effective_radius(R, R),
+               contact.effective_modulus(E, nu, E, nu))]
     if row.get("wall_value") is not None:
-        scenes.append(("sphere-wall", False, row["wall_target_force_N"], p["particle.radius_m"]))
-    for name, pair, target, R_eff in scenes:
+        scenes.append(("sphere-wall", False, row["wall_target_force_N"], contact.effective_radius(R),
+                       contact.effective_modulus(E, nu, row["wall_youngs_modulus_Pa"], row["wall_poisson_ratio"])))
+    for name, pair, target, R_eff, E_eff in scenes:
         # the Hertz overlap at the target force: the scale of the travel
-        delta_ref = (3.0 * target / (4.0 * E_eff * math.sqrt(R_eff))) ** (2.0 / 3.0)
+        delta_ref = contact.hertz_overlap_for_force(target, E_eff, R_eff)
         force = run_scene(row["code"], "\n".join(_scene(row["code"], p, lines, pair, delta_ref, ntypes)) + "\n")
-        out.append({"scene": name, "force_N": force, "target_N": target, "relative": force / target - 1.0})
+        out.append(verification(name, force, target))
     return out
+
+
+#: The relative difference a verification passes at (the issue's "within 1e-4 of the target").
+VERIFY_TOLERANCE = 1e-4
+
+
+def verification(scene, force_N, target_N):
+    """One verification record: the code's force, the target, the relative difference and pass."""
+    rel = force_N / target_N - 1.0
+    return {"scene": scene, "force_N": force_N, "target_N": target_N, "relative": rel,
+            "passed": abs(rel) <= VERIFY_TOLERANCE, "tolerance": VERIFY_TOLERANCE}
