@@ -45,6 +45,15 @@ def test_liggghts_sjkr2_and_sjkr_reproduce_the_target():
     _check(rows["sjkr"], ["sphere-sphere"])      # sjkr: no documented wall area, no wall line
 
 
+@needs_liggghts
+def test_liggghts_thornton_ning_reproduces_the_jkr_target():
+    """LIGGGHTS's JKR-like model is the normal model thornton_ning (surfaceEnergy = 2 gamma, the work of
+    adhesion): F = 3 pi gamma R* = 1e-6 N sphere-sphere, the plate's 2e-6 N on the wall, within 1e-4."""
+    (row,) = _rows("liggghts", "jkr")
+    assert row["model"].endswith("thornton_ning")
+    _check(row, ["sphere-sphere", "sphere-wall"])
+
+
 def test_block_names_target_time_step_and_wall():
     cal = calibration()
     for r in cal["results"]:
@@ -73,4 +82,4 @@ def test_cli_verify_prints_the_relative_difference(tmp_path, capsys):
                  "--verify"]) == 0
     lines = [x for x in capsys.readouterr().out.splitlines() if x.startswith("verify LAMMPS")]
     assert len(lines) == 4, "jkr and dmt, sphere-sphere and sphere-wall: 4 lines, got %r" % lines
-    assert all(abs(float(x.rsplit(" ", 1)[1])) < 1e-4 for x in lines), lines
+    assert all(abs(float(x.rsplit(" ", 1)[1])) < 1e-4 and "pass within 0.0001" in x for x in lines), lines

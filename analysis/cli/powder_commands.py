@@ -108,15 +108,21 @@ def cmd_export(args, out):
     p = load_params(args)
     rows = export_mod.export_rows(load_calibration(path), p, args.code, args.material_modulus)
     _attach_band(rows, os.path.dirname(os.path.abspath(path)))
+    _attach_blocks(rows, p, args.verify)
     if args.json:
         out.write(json.dumps(rows, indent=1, default=str) + "\n")
-        return
-    out.write("Calibration %s, parameters %s\n" % (path, p.path))
-    for line in export_mod.format_rows(rows):
-        out.write(line + "\n")
-    _print_band(rows, out)
-    _print_bond(rows, p, out)
-    _print_blocks(rows, p, args.verify, out)
+    else:
+        out.write("Calibration %s, parameters %s\n" % (path, p.path))
+        for line in export_mod.format_rows(rows):
+            out.write(line + "\n")
+        _print_band(rows, out)
+        _print_bond(rows, p, out)
+        _print_blocks(rows, out)
+    failed = [v for r in rows for v in r.get("verification") or () if not v["passed"]]
+    if failed:
+        sys.stderr.write("export --verify: %d of the code's pull-offs differ from their target by more than %g "
+                         "(see the verification lines)\n" % (len(failed), failed[0]["tolerance"]))
+        return 1
 
 
 def _print_bond(rows, p, out):
@@ -166,24 +172,48 @@ def _print_band(rows, out):
                   % (r["law"], r["target"], r["ours"], band_text(r["band"])))
 
 
-def _print_blocks(rows, p, verify, out):
-    """LAMMPS / LIGGGHTS: the blocks to paste and, with --verify, their pull-offs in the code itself."""
-    from analysis.report import peers
+def _block_module(code):
+    """The module of ``code``'s block: block(row, p) and, where the code runs here, verify(row, p)."""
+    from analysis.report import peers, peers_edem, peers_yade
+    return {"lammps": peers, "liggghts": peers, "yade": peers_yade, "edem": peers_edem}[code]
+
+
+def _attach_blocks(rows, p, verify):
+    """Each supported row's ``block`` (the lines to paste) and, with --verify, its ``verification``
+    ([{scene, force_N, target_N, relative, passed, tolerance}], run in the code itself)."""
+    import shutil
+    from analysis.report import peers, peers_yade
     code = rows[0]["code"] if rows else None
-    if verify and code not in peers.EXECUTABLES:
-        raise CLIError("--verify runs LAMMPS or LIGGGHTS: use --code lammps or --code liggghts")
-    if code not in peers.EXECUTABLES:
-        return
-    if verify and peers.executable(code) is None:
+    if verify and code == "edem":
+        raise CLIError("--verify runs the block in the code: EDEM is commercial and not available here (use --code "
+                       "lammps, liggghts or yade)")
+    if verify and code in peers.EXECUTABLES and peers.executable(code) is None:
         raise CLIError(peers.install_hint(code))
-    for row in filter(peers.supported, rows):
-        out.write("\n%s block (%s, %s), paste as is:\n" % (code.upper(), row["law"], row["target"]))
-        for line in peers.block(row, p):
-            out.write(line + "\n")
+    if verify and code == "yade" and shutil.which("yade") is None:
+        raise CLIError(peers_yade.INSTALL_HINT)
+    module = _block_module(code) if code else None
+    for row in rows:
+        if row.get("model") is None or (module is peers and not peers.supported(row)):
+            continue
+        row["block"] = module.block(row, p)
         if verify:
-            for v in peers.verify(row, p):
-                out.write("verify %s: %s %s pull-off %.8g N, target %.8g N, relative difference %+.2e\n" % (
-                    code.upper(), row["law"], v["scene"], v["force_N"], v["target_N"], v["relative"]))
+            row["verification"] = module.verify(row, p)
+
+
+def _print_blocks(rows, out):
+    """The blocks to paste and, with --verify, their pull-offs in the code itself."""
+    for row in rows:
+        if "block" not in row:
+            continue
+        code = row["code"].upper()
+        out.write("\n%s block (%s, %s, %s)%s:\n" % (code, row["law"], row["target"], row["model"],
+                                                     "" if row["code"] == "edem" else ", paste as is"))
+        for line in row["block"]:
+            out.write(line + "\n")
+        for v in row.get("verification") or ():
+            out.write("verify %s: %s %s pull-off %.8g N, target %.8g N, %s within %g: relative difference %+.2e\n"
+                      % (code, row["law"], v["scene"], v["force_N"], v["target_N"],
+                         "pass" if v["passed"] else "FAIL, not", v["tolerance"], v["relative"]))
 
 
 def register(sub):
@@ -214,6 +244,7 @@ def register(sub):
                    help="the material's real Young's modulus, to warn about a softened E")
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.add_argument("--verify", action="store_true",
-                   help="LAMMPS / LIGGGHTS: run each block in the code on the two-sphere and sphere-wall pull-off "
-                        "and print its force against the target (exit 2 when the code is not installed)")
+                   help="LAMMPS / LIGGGHTS / YADE: run each block in the code on the two-sphere and sphere-wall "
+                        "pull-off and print its force against the target, pass within 1e-4 (with --json: in each "
+                        "row's verification); exit 2 when the code is not installed, 1 when a check fails")
     p.set_defaults(func=cmd_export)

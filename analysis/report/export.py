@@ -77,8 +77,9 @@ CONVENTIONS = {
                        "gamma per surface, as in EDEM's eqs (4)-(5) as implemented (most tensile force "
                        "3 pi gamma R*); EDEM's printed pull-out 1.5 pi gamma R* (eq 8) would need the work "
                        "of adhesion 2 gamma: do NOT double")],
-        "linear": [_entry("Linear Cohesion", "Cohesion Energy Density", "J/m3", _same, _same,
-                          "F = k A with A = pi (2 R delta), eqs (9)-(10)")],
+        "linear": [_entry("Hertz-Mindlin (no slip) with Linear Cohesion", "Energy Density", "J/m3", _same, _same,
+                          "F = k A with A = pi (2 R delta), eqs (9)-(10): EDEM's Linear Cohesion, not Linear "
+                          "Cohesion V2 (whose area gives a quarter of the force between equal spheres)")],
         "dmt": [],
     },
     "lammps": {

@@ -111,6 +111,8 @@ def lammps_block(row, p):
     return lines
 
 
+#: LIGGGHTS 3.8 refuses a youngsModulus above this in SI units unless ``hard_particles yes``.
+LIGGGHTS_SOFT_LIMIT_PA = 1.0e9
 #: LIGGGHTS thornton_ning: the contact radius, in particle radii, at which it yields; 1 (a contact as
 #: wide as the particle) keeps the JKR branch elastic at every overlap the pull-off reaches.
 THORNTON_NING_YIELD_RATIO = 1.0
@@ -133,7 +135,10 @@ def liggghts_block(row, p):
             _g(k), kw_, kw_, _g(0.0))]
         models = "model hertz tangential history cohesion %s" % model
     lines = _comments(row, p) + [
-        "# atom type 1: the particles, type 2: the wall; needs atom_style granular, communicate single vel yes",
+        "# atom type 1: the particles, type 2: the wall; needs atom_style granular, communicate single vel yes"]
+    if max(E, Ep) > LIGGGHTS_SOFT_LIMIT_PA:
+        lines.append("hard_particles yes   # LIGGGHTS refuses youngsModulus > 1e9 Pa in SI units without it")
+    lines += [
         "fix m1 all property/global youngsModulus peratomtype %s %s" % (_g(E), _g(Ep)),
         "fix m2 all property/global poissonsRatio peratomtype %s %s" % (_g(nu), _g(nup)),
         "fix m3 all property/global coefficientRestitution peratomtypepair 2 %s" % " ".join([_g(e)] * 4),
