@@ -92,7 +92,9 @@ def test_own_wall_values_and_their_pulloffs(tmp_path):
     assert lj["wall_value"] == pytest.approx(GAMMA_W, rel=1e-12), "LAMMPS jkr wall gamma = gamma_w = 0.01"
     assert lj["wall_target_force_N"] == pytest.approx(3 * math.pi * GAMMA_W * R, rel=1e-12), \
         "JKR on a flat wall: 3 pi gamma_w R = %.6g N" % (3 * math.pi * GAMMA_W * R)
-    assert "jkr %s" % peers._g(E_W) in peers.block(lj, p)[-1], "the wall line carries the wall's E = 2.1e11 Pa"
+    E_line = 2.0 * (1.0 - NU_W) * E_EFF_W    # LAMMPS's wall: E_eff = E / (2 (1 - nu)), see the stiffness test
+    assert "jkr %s 0 0.3" % peers._g(E_line) in peers.block(lj, p)[-1], \
+        "the wall line carries E = 2 (1 - nu_w) E*_w = %.10g Pa" % E_line
     (ld,) = rows(p, "lammps", "dmt")
     assert ld["wall_value"] == pytest.approx(GAMMA_W, rel=1e-12)
     assert ld["wall_target_force_N"] == pytest.approx(4 * math.pi * GAMMA_W * R, rel=1e-12), "DMT: 4 pi gamma_w R"
@@ -241,3 +243,25 @@ def test_yade_fragment_names_its_step_and_its_honest_limits():
     text = "\n".join(peers_yade.block(mindlin, p))
     assert "stand-in" in text and "gamma=%s" % peers_yade._g(F / (4 * math.pi * R / 2)) in text, \
         "YADE's Mindlin gamma F / (4 pi R*) expected in the Ip2 line"
+
+
+@needs_lammps
+def test_lammps_wall_line_has_our_effective_modulus(tmp_path):
+    """LAMMPS 2021's fix wall/gran granular takes E_eff = E / (2 (1 - nu)) of the E, nu it is given, not
+    mixed with the particle's: the block gives E = 2 (1 - nu_w) E*_w, so that the wall contact held at
+    3 Hertz overlaps has the force of our curve with E*_w (eq 6: 2.6706e8 Pa for steel under the beads;
+    the pull-off, which does not depend on E, cannot show it), within 1e-5."""
+    from analysis.physics import contact, dmt, jkr
+    for p in (params.load(), own_wall(tmp_path)):
+        for law in ("jkr", "dmt"):
+            (row,) = rows(p, "lammps", law)
+            E_w = row["wall_effective_modulus_Pa"]
+            if p.wall["wall.youngs_modulus_Pa"]:
+                assert E_w == pytest.approx(E_EFF_W, rel=1e-12), "E*_w of eq (6): %.6g Pa" % E_EFF_W
+            delta = 3.0 * contact.hertz_overlap_for_force(row["wall_target_force_N"], E_w, R)
+            gamma = row["wall_ours"]
+            want = (jkr.JKRCurve(gamma, E_w, R).force_of_overlap(delta) if law == "jkr" else
+                    dmt.dmt_force(delta, gamma, E_w, R))
+            got = peers.contact_force_at(row, p, delta)
+            assert abs(got / want - 1.0) < 1e-5, "%s wall force at %.4g m: %.8g N, expected %.8g N (E* = %.6g Pa)" % (
+                law, delta, got, want, E_w)

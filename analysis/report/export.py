@@ -151,7 +151,10 @@ def wall_contact(p, law, value):
         values = dict(p)
         values["%s.%s" % (law, references.law_parameter_name(law))] = value
         ref = references.LawReference(values, law)
-        return {"source": source, "parameter": ref.plate_parameter, "force_N": ref.plate_reference_force_N,
+        # every wall parameter in the flat-wall convention (R* = R): the rig's DMT plate is YADE's facet (2R/3)
+        x = (inverse.dmt_surface_energy_for_force(ref.plate_reference_force_N, contact.effective_radius(p[
+            "particle.radius_m"])) if law == "dmt" else ref.plate_parameter)
+        return {"source": source, "parameter": x, "force_N": ref.plate_reference_force_N,
                 "E_eff": references.contact_setup(p)["plate_effective_modulus_Pa"],
                 "note": "the test rig's plate value (pull-off %.6g N, simulation.plate_strength_factor = %g x the "
                         "sphere's), not your wall's material: give a wall section in the parameter file for yours"
@@ -221,7 +224,8 @@ def export_rows(calibration, p, code, material_modulus_Pa=None):
     value, unit, wall_value, convention, warnings, ours (our value), target_force_N,
     wall_target_force_N (the analytic sphere-wall pull-off of the wall value: the rig's plate, or the
     user's wall of the parameter file's wall section), wall_source (WALL_SOURCES), wall_note,
-    wall_ours (our wall parameter), wall_youngs_modulus_Pa, wall_poisson_ratio and the result's
+    wall_ours (our wall parameter), wall_youngs_modulus_Pa, wall_poisson_ratio,
+    wall_effective_modulus_Pa (E* of the particle on that wall, eq (6)) and the result's
     constant_speed_* keys."""
     if code not in CODES:
         raise InputValueError("unknown code %r (choose %s)" % (code, ", ".join(CODES)))
@@ -250,7 +254,8 @@ def export_rows(calibration, p, code, material_modulus_Pa=None):
                               "convention": e["convention"], "warnings": warn, "target_force_N": r["target_force_N"],
                               "wall_target_force_N": wall["force_N"] if has_wall else None,
                               "wall_source": wall["source"], "wall_note": wall["note"], "wall_ours": wall["parameter"],
-                              "wall_youngs_modulus_Pa": E_w, "wall_poisson_ratio": nu_w}, **speed))
+                              "wall_youngs_modulus_Pa": E_w, "wall_poisson_ratio": nu_w,
+                              "wall_effective_modulus_Pa": wall["E_eff"]}, **speed))
     return rows
 
 

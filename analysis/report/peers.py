@@ -14,7 +14,6 @@ sphere-wall pull-off, and returns the most tensile force each gave.  Both bodies
 prescription (``fix freeze``, ``fix move``), so the run is quasi-static: the force is the contact
 law's at the prescribed overlaps, sampled at 2e4 steps over the travel.
 """
-import math
 import os
 import shutil
 import subprocess
@@ -91,6 +90,12 @@ def _comments(row, p):
     return lines
 
 
+def LAMMPS_WALL_MODULUS_FACTOR(nu):
+    """E / E_eff of LAMMPS's fix wall/gran granular (29 Sep 2021): 2 (1 - nu), measured by
+    :func:`contact_force_at` (its pair_style granular mixes as eq (6) does)."""
+    return 2.0 * (1.0 - nu)
+
+
 def _lammps_model(p, law, gamma, E, nu):
     e = p.get("simulation.restitution")
     # tsuji takes the restitution in eta_n0's place; without one the calibration is undamped
@@ -106,8 +111,15 @@ def lammps_block(row, p):
                                  "pair_style granular",
                                  "pair_coeff * * " + _lammps_model(p, row["law"], row["value"], E, nu)]
     if row.get("wall_value") is not None:
+        # LAMMPS 29 Sep 2021 (Debian 12) takes the wall as one material: E_eff = E / (2 (1 - nu)) of the E, nu
+        # given (measured, docs/physics.md#export), not mixed with the particle's: give the E that makes it our E*
+        E_line = LAMMPS_WALL_MODULUS_FACTOR(row["wall_poisson_ratio"]) * row["wall_effective_modulus_Pa"]
+        lines.append("# wall line: E = %s Pa gives LAMMPS's wall E_eff = E / (2 (1 - nu)) = our E* = %.6g Pa "
+                     "(wall E = %g Pa, nu = %g, with the particle's)" % (
+                         _g(E_line), row["wall_effective_modulus_Pa"], row["wall_youngs_modulus_Pa"],
+                         row["wall_poisson_ratio"]))
         lines.append("fix peer_wall all wall/gran granular %s zplane 0.0 NULL" % _lammps_model(
-            p, row["law"], row["wall_value"], row["wall_youngs_modulus_Pa"], row["wall_poisson_ratio"]))
+            p, row["law"], row["wall_value"], E_line, row["wall_poisson_ratio"]))
     return lines
 
 
@@ -155,13 +167,15 @@ def block(row, p):
     return lammps_block(row, p) if row["code"] == "lammps" else liggghts_block(row, p)
 
 
-def _scene(code, p, lines, pair, delta_ref_m, ntypes):
-    """The input around the block: two spheres far above the wall (pair) or one on it."""
+def _scene(code, p, lines, pair, delta_ref_m, ntypes, steps=VERIFY_STEPS, moving_speed=True):
+    """The input around the block: two spheres far above the wall (pair) or one on it, starting at
+    VERIFY_START_OVERLAP x ``delta_ref_m``; ``moving_speed`` False holds the sphere there (``steps`` 1:
+    the force at that overlap)."""
     R, rho = p["particle.radius_m"], p["particle.density_kg_m3"]
     z0 = 5.0 * R if pair else R
     start = z0 + (2.0 * R if pair else 0.0) - VERIFY_START_OVERLAP * delta_ref_m
     travel = (VERIFY_START_OVERLAP - VERIFY_END_OVERLAP) * delta_ref_m
-    speed = travel / (VERIFY_STEPS * VERIFY_DT_S)
+    speed = travel / (steps * VERIFY_DT_S) if moving_speed else 0.0
     moving = 2 if pair else 1
     if code == "lammps":
         head = ["units si", "atom_style sphere", "atom_modify map array", "boundary f f f", "comm_modify vel yes",
@@ -183,8 +197,8 @@ def _scene(code, p, lines, pair, delta_ref_m, ntypes):
         body += ["group low id 1", "fix hold low freeze"]
     body += ["group up id %d" % moving, "fix pull up move linear 0 0 %s" % _g(speed),
              "timestep %s" % _g(VERIFY_DT_S), "variable fz equal fz[%d]" % moving,
-             'fix out all print 1 "${fz}" file force.txt screen no', "thermo %d" % VERIFY_STEPS,
-             "run %d" % VERIFY_STEPS]
+             'fix out all print 1 "${fz}" file force.txt screen no', "thermo %d" % steps,
+             "run %d" % steps]
     if code == "lammps":
         return head + atoms + lines + body
     return head + lines + atoms + body    # LIGGGHTS: the material fixes before the atoms
@@ -238,3 +252,14 @@ def verification(scene, force_N, target_N):
     rel = force_N / target_N - 1.0
     return {"scene": scene, "force_N": force_N, "target_N": target_N, "relative": rel,
             "passed": abs(rel) <= VERIFY_TOLERANCE, "tolerance": VERIFY_TOLERANCE}
+
+
+def contact_force_at(row, p, overlap_m, pair=False):
+    """The code's normal force [N, positive repulsive] of the block's contact held at ``overlap_m``
+    (one step, no motion): the sphere-wall contact, or the sphere-sphere one with ``pair``.  It checks
+    the contact's stiffness, which the pull-off does not see."""
+    lines = block(row, p)
+    ntypes = 1 if row["code"] == "lammps" else 2
+    text = "\n".join(_scene(row["code"], p, lines, pair, overlap_m / VERIFY_START_OVERLAP, ntypes, steps=1,
+                            moving_speed=False)) + "\n"
+    return -run_scene(row["code"], text)   # run_scene returns the most tensile: minus the one force

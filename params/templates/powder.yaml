@@ -61,6 +61,19 @@ plate:
   poisson_ratio:
     {value: 0.25, unit: "-", source: assumed, note: "the particle's"}
 
+# --- your wall, for `export` only (it changes no run, no run id, no results folder) -----------
+# Without this section the export's particle-wall values are the test rig's plate (a contact
+# plate_strength_factor times as strong as the particle one) and it says so. Uncomment to give
+# the wall of YOUR DEM model: its E and nu, and its own particle-wall value(s), or the same pair.
+# wall:
+#   youngs_modulus_Pa: 2.1e+11         # [Pa] the wall's Young's modulus (steel here)
+#   poisson_ratio: 0.3                 # [-], (-1, 0.5)
+#   surface_energy_J_m2: 0.01          # [J/m2] particle-wall gamma per surface (jkr, dmt laws)
+#   energy_density_J_m3: 3.0e+5        # [J/m3] particle-wall k of eq (9) (linear law)
+#   # instead of the two values above: the same material pair, the calibrated particle-particle
+#   # gamma / k with the wall's E, nu in E*
+#   # same_as_particle: true
+
 # --- starting values of the laws (the calibration finds the ones that reach the targets) ------
 jkr:
   surface_energy_J_m2: 8.0e-3            # gamma per surface [J/m2], plausible 1e-6 - 1e3
