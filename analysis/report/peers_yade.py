@@ -103,9 +103,10 @@ def _builtin(row, p):
                   "WALL_ADHESION_N = %s" % _g(wall_N),
                   "def wall_adhesion():",
                   "    for i in O.interactions:",
-                  "        if O.bodies[i.id1].shape.__class__.__name__ == 'Facet' and i.phys.adhesionForce != "
-                  "WALL_ADHESION_N:",
-                  "            # made this step with the sphere gamma: correct this step's force, then the value",
+                  "        shapes = (O.bodies[i.id1].shape.__class__.__name__, O.bodies[i.id2].shape.__class__.__name__)",
+                  "        if 'Facet' in shapes and i.phys.adhesionForce != WALL_ADHESION_N:",
+                  "            # made this step with the sphere gamma: correct this step's force (the law put",
+                  "            # (Hertz - adhesion) along the normal, id1 to id2, on id2), then the value",
                   "            dF = (i.phys.adhesionForce - WALL_ADHESION_N) * i.geom.normal",
                   "            O.forces.addF(i.id2, dF)",
                   "            O.forces.addF(i.id1, -dF)",
