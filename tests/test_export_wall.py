@@ -265,3 +265,14 @@ def test_lammps_wall_line_has_our_effective_modulus(tmp_path):
             got = peers.contact_force_at(row, p, delta)
             assert abs(got / want - 1.0) < 1e-5, "%s wall force at %.4g m: %.8g N, expected %.8g N (E* = %.6g Pa)" % (
                 law, delta, got, want, E_w)
+
+
+def test_a_wall_section_without_the_laws_value_gives_no_wall_value_and_says_which_key(tmp_path):
+    p = params.load(wall_file(tmp_path, "  youngs_modulus_Pa: 2.1e+11\n  poisson_ratio: 0.3\n"
+                                        "  energy_density_J_m3: 3.0e+5\n"))
+    (lj,) = rows(p, "lammps", "jkr")
+    assert lj["wall_value"] is None and lj["wall_target_force_N"] is None, "no wall gamma given: no wall value"
+    assert "gives no wall.surface_energy_J_m2 for the jkr law" in export.wall_text(lj)
+    assert not any(x.startswith("fix peer_wall") for x in peers.block(lj, p)), "no wall line without a wall value"
+    (sjkr,) = [r for r in rows(p, "liggghts", "linear") if r["model"].endswith(" sjkr")]
+    assert sjkr["wall_value"] is None and "no documented wall area" in export.wall_text(sjkr)

@@ -103,7 +103,7 @@ CONVENTIONS = {
         "linear": [_entry("pair_style gran ... cohesion sjkr2", "cohesionEnergyDensity", "J/m3", _same, _same,
                           "A = 2 pi delta (2R*): eq (10) for two equal spheres (R* = R/2); on a wall LIGGGHTS 3.8 "
                           "gives eq (10)'s pi (2 R delta) too (measured by export --verify: the documented "
-                          "R* = R would be twice that), so the plate k as it is"),
+                          "R* = R would be twice that), so the wall k as it is"),
                    _entry("pair_style gran ... cohesion sjkr", "cohesionEnergyDensity", "J/m3", _sjkr, None,
                           "A = the sphere-sphere intersection circle, pi (R delta - delta^2/4) for equal spheres: "
                           "half eq (10)'s area to first order, so about twice the k (the delta^2 term corrected "
@@ -259,6 +259,13 @@ def export_rows(calibration, p, code, material_modulus_Pa=None):
     return rows
 
 
+def wall_text(row):
+    """Where the row's particle-wall value comes from, or why it has none (one phrase)."""
+    if row.get("wall_value") is not None or row.get("wall_ours") is None:
+        return row["wall_note"]   # the value's source, or: the wall section gives none for this law
+    return "no documented wall area for this model: no wall value"
+
+
 def format_rows(rows):
     """Readable lines, one block per row."""
     out = []
@@ -272,8 +279,7 @@ def format_rows(rows):
         out.append("  %s = %.6g %s (particle-particle)" % (x["parameter"], x["value"], x["unit"]))
         if x["wall_value"] is not None:
             out.append("  %s = %.6g %s (particle-wall)" % (x["parameter"], x["wall_value"], x["unit"]))
-        out.append("  wall: %s" % (x["wall_note"] if x["wall_value"] is not None or x["wall_source"] != "rig"
-                                   else "no documented wall area for this model: no wall value"))
+        out.append("  wall: " + wall_text(x))
         out.append("  convention: %s" % x["convention"])
         out.extend("  warning: " + w for w in x["warnings"])
     out.append("Conventions and their sources: docs/physics.md#export.")

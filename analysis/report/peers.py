@@ -20,6 +20,7 @@ import subprocess
 import tempfile
 
 from analysis.physics import contact
+from analysis.report.export import wall_text
 
 #: {code: (executables to look for, how to install)}.
 EXECUTABLES = {
@@ -79,12 +80,7 @@ def _comments(row, p):
                                                  row["constant_speed_plate_speed_m_s"]))
     else:
         lines.append("# time step: the calibration record carries no constant-speed step (re-run calibrate)")
-    if row.get("wall_value") is not None:
-        lines.append("# wall: " + row["wall_note"])
-    elif row.get("wall_source", "rig") == "rig":
-        lines.append("# wall: no documented wall area for this model: no wall line")
-    else:
-        lines.append("# wall: " + row["wall_note"] + " line")
+    lines.append("# wall: " + wall_text(row))
     lines.append("# friction mu_s = 0: not part of this calibration (the pull-off is normal); set your own")
     lines.append("# " + TARGET_RULE)
     return lines

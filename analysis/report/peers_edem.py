@@ -7,6 +7,7 @@ sets the time step as a percentage of its Rayleigh time step, eq (11) of the pap
 (analysis.physics.contact.rayleigh_time_step) over the smallest particle.
 """
 from analysis.physics import contact
+from analysis.report.export import wall_text
 from analysis.report.peers import TARGET_RULE
 
 #: EDEM's name of each law's cohesion model, beside the base model Hertz-Mindlin (no slip).
@@ -46,7 +47,7 @@ def block(row, p):
                      "(reaches %.6g N on a flat wall: %s)" % (cohesion, field, row["wall_value"], row["unit"],
                                                              row["wall_target_force_N"], row["wall_note"]))
     else:
-        lines.append("Physics, Interaction Particle to Geometry: %s" % row["wall_note"])
+        lines.append("Physics, Interaction Particle to Geometry: %s" % wall_text(row))
     lines += ["Simulator, Time Step: Rayleigh Time Step %.4g s (eq 11, R = %g m); Fixed Time Step = %.4g %% of it "
               "(%.4g s)%s" % (t_R, p["particle.radius_m"], percent, dt,
                               ", the calibration's step at the plane speed %g m/s" % row["constant_speed_plate_speed_m_s"]

@@ -25,6 +25,7 @@ import tempfile
 
 from analysis.paths import ROOT
 from analysis.physics import contact
+from analysis.report.export import wall_text
 from analysis.report.peers import TARGET_RULE, VERIFY_END_OVERLAP, VERIFY_START_OVERLAP, verification
 
 #: The line of the fragment after which the time step is set (the user's bodies go before it).
@@ -64,10 +65,7 @@ def _comments(row, p):
                   "imported from this checkout" % ("JKR" if row["law"] == "jkr" else "linear cohesion"),
                   "# and applied by a PyRunner to the pairs YADE's collider lists (spheres and Wall bodies; "
                   "not facets): Python per pair and step, for small scenes"]
-    if row.get("wall_value") is not None:
-        lines.append("# wall: " + row["wall_note"])
-    else:
-        lines.append("# wall: " + (row["wall_note"] if row.get("wall_source", "rig") != "rig" else "no wall value"))
+    lines.append("# wall: " + wall_text(row))
     fr = dt_fraction(row, p)
     if row.get("constant_speed_dt_s"):
         lines.append("# time step: %g of the Rayleigh step (dt <= %.4g s keeps the pull-off within %g %% at the "
