@@ -75,8 +75,11 @@ def _comments(row, p):
     else:
         lines.append("# time step: %g of the Rayleigh step, the calibration's simulation.dt_fraction (the record "
                      "carries no constant-speed step: re-run calibrate for the one at your plane speed)" % fr)
-    lines += ["# friction angle 0 and no normal damping: not part of this calibration (the pull-off is normal); "
-              "set your own", "# " + TARGET_RULE]
+    e = p.get("simulation.restitution")
+    lines += ["# friction angle 0: not part of this calibration (the pull-off is normal); set your own",
+              "# no normal damping%s: the target is the law's own force; add your damping" % (
+                  " (the calibration's restitution %g is not carried over)" % e if e else ""),
+              "# " + TARGET_RULE]
     return lines
 
 
