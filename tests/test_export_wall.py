@@ -202,12 +202,14 @@ def test_liggghts_sjkr2_and_thornton_ning_verify_against_the_users_wall(tmp_path
 
 
 @needs_liggghts
-def test_liggghts_lists_no_jkr_cohesion_model_but_the_thornton_ning_normal_model():
+def test_liggghts_lists_no_jkr_cohesion_model_but_the_thornton_ning_normal_model(tmp_path):
     """The evidence of docs/physics.md#export: `liggghts -h` lists the cohesion models easo/capillary/viscous,
     sjkr, sjkr2, washino/capillary/viscous (none JKR: two liquid bridges, two F = k A) and the normal
     model thornton_ning, whose elastic branch is JKR."""
     import subprocess
-    text = subprocess.run([peers.executable("liggghts"), "-h"], capture_output=True, text=True, timeout=60).stdout
+    # in tmp_path: LIGGGHTS writes log.liggghts into its working folder
+    text = subprocess.run([peers.executable("liggghts"), "-h"], capture_output=True, text=True, timeout=60,
+                          cwd=str(tmp_path)).stdout
 
     def section(title):
         m = re.search(r"\* %s:\s*\n\n(.*?)\n\n" % re.escape(title), text, re.S)
