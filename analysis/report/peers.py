@@ -14,11 +14,13 @@ sphere-wall pull-off, and returns the most tensile force each gave.  Both bodies
 prescription (``fix freeze``, ``fix move``), so the run is quasi-static: the force is the contact
 law's at the prescribed overlaps, sampled at 2e4 steps over the travel.
 """
-import math
 import os
 import shutil
 import subprocess
 import tempfile
+
+from analysis.physics import contact
+from analysis.report.export import wall_text
 
 #: {code: (executables to look for, how to install)}.
 EXECUTABLES = {
@@ -37,7 +39,7 @@ VERIFY_DT_S = 1.0e-3
 TARGET_RULE = ("recommended target: F_vdW1 (from the powder's own shear test: it carries the real contacts' "
                "roughness, which the smooth-sphere Hamaker estimate F_vdW2 ignores); F_vdW2 only without a "
                "shear test, as an upper estimate")
-LIGGGHTS_MODELS = ("sjkr2", "sjkr")
+LIGGGHTS_MODELS = ("sjkr2", "sjkr", "thornton_ning")
 
 
 def executable(code):
@@ -59,7 +61,7 @@ def supported(row):
         return False
     if row["code"] == "lammps":
         return row["law"] in ("jkr", "dmt")
-    return row["code"] == "liggghts" and row["law"] == "linear"
+    return row["code"] == "liggghts" and row["law"] in ("linear", "jkr")
 
 
 def _g(x):
@@ -78,14 +80,16 @@ def _comments(row, p):
                                                  row["constant_speed_plate_speed_m_s"]))
     else:
         lines.append("# time step: the calibration record carries no constant-speed step (re-run calibrate)")
-    if row.get("wall_value") is not None:
-        lines.append("# wall: the test rig's plate value (pull-off %.6g N, plate_strength_factor x the sphere's), "
-                     "not your wall's material" % row["wall_target_force_N"])
-    else:
-        lines.append("# wall: no documented wall area for this model: no wall line")
+    lines.append("# wall: " + wall_text(row))
     lines.append("# friction mu_s = 0: not part of this calibration (the pull-off is normal); set your own")
     lines.append("# " + TARGET_RULE)
     return lines
+
+
+def LAMMPS_WALL_MODULUS_FACTOR(nu):
+    """E / E_eff of LAMMPS's fix wall/gran granular (29 Sep 2021): 2 (1 - nu), measured by
+    :func:`contact_force_at` (its pair_style granular mixes as eq (6) does)."""
+    return 2.0 * (1.0 - nu)
 
 
 def _lammps_model(p, law, gamma, E, nu):
@@ -103,30 +107,54 @@ def lammps_block(row, p):
                                  "pair_style granular",
                                  "pair_coeff * * " + _lammps_model(p, row["law"], row["value"], E, nu)]
     if row.get("wall_value") is not None:
+        # LAMMPS 29 Sep 2021 (Debian 12) takes the wall as one material: E_eff = E / (2 (1 - nu)) of the E, nu
+        # given (measured, docs/physics.md#export), not mixed with the particle's: give the E that makes it our E*
+        E_line = LAMMPS_WALL_MODULUS_FACTOR(row["wall_poisson_ratio"]) * row["wall_effective_modulus_Pa"]
+        lines.append("# wall line: E = %s Pa gives LAMMPS's wall E_eff = E / (2 (1 - nu)) = our E* = %.6g Pa "
+                     "(wall E = %g Pa, nu = %g, with the particle's)" % (
+                         _g(E_line), row["wall_effective_modulus_Pa"], row["wall_youngs_modulus_Pa"],
+                         row["wall_poisson_ratio"]))
         lines.append("fix peer_wall all wall/gran granular %s zplane 0.0 NULL" % _lammps_model(
-            p, row["law"], row["wall_value"], p["plate.youngs_modulus_Pa"], p["plate.poisson_ratio"]))
+            p, row["law"], row["wall_value"], E_line, row["wall_poisson_ratio"]))
     return lines
+
+
+#: LIGGGHTS 3.8 refuses a youngsModulus above this in SI units unless ``hard_particles yes``.
+LIGGGHTS_SOFT_LIMIT_PA = 1.0e9
+#: LIGGGHTS thornton_ning: the contact radius, in particle radii, at which it yields; 1 (a contact as
+#: wide as the particle) keeps the JKR branch elastic at every overlap the pull-off reaches.
+THORNTON_NING_YIELD_RATIO = 1.0
 
 
 def liggghts_block(row, p):
     model = row["model"].split()[-1]
     E, nu = p["particle.youngs_modulus_Pa"], p["particle.poisson_ratio"]
-    Ep, nup = p["plate.youngs_modulus_Pa"], p["plate.poisson_ratio"]
+    Ep, nup = row["wall_youngs_modulus_Pa"], row["wall_poisson_ratio"]
     e = p.get("simulation.restitution") or 1.0
     k, kw = row["value"], row.get("wall_value")
+    kw_ = _g(kw if kw is not None else 0.0)
+    if model == "thornton_ning":   # a normal model (LIGGGHTS has no JKR cohesion model)
+        material = ["fix m5 all property/global surfaceEnergy peratomtypepair 2 %s %s %s %s" % (_g(k), kw_, kw_, _g(0.0)),
+                    "fix m6 all property/global coefficientYieldRatio peratomtype %s %s" % (
+                        _g(THORNTON_NING_YIELD_RATIO), _g(THORNTON_NING_YIELD_RATIO))]
+        models = "model thornton_ning tangential history"
+    else:
+        material = ["fix m5 all property/global cohesionEnergyDensity peratomtypepair 2 %s %s %s %s" % (
+            _g(k), kw_, kw_, _g(0.0))]
+        models = "model hertz tangential history cohesion %s" % model
     lines = _comments(row, p) + [
-        "# atom type 1: the particles, type 2: the wall; needs atom_style granular, communicate single vel yes",
+        "# atom type 1: the particles, type 2: the wall; needs atom_style granular, communicate single vel yes"]
+    if max(E, Ep) > LIGGGHTS_SOFT_LIMIT_PA:
+        lines.append("hard_particles yes   # LIGGGHTS refuses youngsModulus > 1e9 Pa in SI units without it")
+    lines += [
         "fix m1 all property/global youngsModulus peratomtype %s %s" % (_g(E), _g(Ep)),
         "fix m2 all property/global poissonsRatio peratomtype %s %s" % (_g(nu), _g(nup)),
         "fix m3 all property/global coefficientRestitution peratomtypepair 2 %s" % " ".join([_g(e)] * 4),
-        "fix m4 all property/global coefficientFriction peratomtypepair 2 0 0 0 0",
-        "fix m5 all property/global cohesionEnergyDensity peratomtypepair 2 %s %s %s %s" % (
-            _g(k), _g(kw if kw is not None else 0.0), _g(kw if kw is not None else 0.0), _g(0.0)),
-        "pair_style gran model hertz tangential history cohesion %s" % model,
+        "fix m4 all property/global coefficientFriction peratomtypepair 2 0 0 0 0"] + material + [
+        "pair_style gran %s" % models,
         "pair_coeff * *"]
     if kw is not None:
-        lines.append("fix peer_wall all wall/gran model hertz tangential history cohesion %s primitive type 2 "
-                     "zplane 0.0" % model)
+        lines.append("fix peer_wall all wall/gran %s primitive type 2 zplane 0.0" % models)
     return lines
 
 
@@ -135,13 +163,15 @@ def block(row, p):
     return lammps_block(row, p) if row["code"] == "lammps" else liggghts_block(row, p)
 
 
-def _scene(code, p, lines, pair, delta_ref_m, ntypes):
-    """The input around the block: two spheres far above the wall (pair) or one on it."""
+def _scene(code, p, lines, pair, delta_ref_m, ntypes, steps=VERIFY_STEPS, moving_speed=True):
+    """The input around the block: two spheres far above the wall (pair) or one on it, starting at
+    VERIFY_START_OVERLAP x ``delta_ref_m``; ``moving_speed`` False holds the sphere there (``steps`` 1:
+    the force at that overlap)."""
     R, rho = p["particle.radius_m"], p["particle.density_kg_m3"]
     z0 = 5.0 * R if pair else R
     start = z0 + (2.0 * R if pair else 0.0) - VERIFY_START_OVERLAP * delta_ref_m
     travel = (VERIFY_START_OVERLAP - VERIFY_END_OVERLAP) * delta_ref_m
-    speed = travel / (VERIFY_STEPS * VERIFY_DT_S)
+    speed = travel / (steps * VERIFY_DT_S) if moving_speed else 0.0
     moving = 2 if pair else 1
     if code == "lammps":
         head = ["units si", "atom_style sphere", "atom_modify map array", "boundary f f f", "comm_modify vel yes",
@@ -163,8 +193,8 @@ def _scene(code, p, lines, pair, delta_ref_m, ntypes):
         body += ["group low id 1", "fix hold low freeze"]
     body += ["group up id %d" % moving, "fix pull up move linear 0 0 %s" % _g(speed),
              "timestep %s" % _g(VERIFY_DT_S), "variable fz equal fz[%d]" % moving,
-             'fix out all print 1 "${fz}" file force.txt screen no', "thermo %d" % VERIFY_STEPS,
-             "run %d" % VERIFY_STEPS]
+             'fix out all print 1 "${fz}" file force.txt screen no', "thermo %d" % steps,
+             "run %d" % steps]
     if code == "lammps":
         return head + atoms + lines + body
     return head + lines + atoms + body    # LIGGGHTS: the material fixes before the atoms
@@ -189,17 +219,43 @@ def run_scene(code, text, timeout_s=60):
 
 
 def verify(row, p):
-    """Run the block in its code: [{scene, force_N, target_N, relative}] (sphere-sphere, sphere-wall)."""
+    """Run the block in its code: [{scene, force_N, target_N, relative}] (sphere-sphere, and
+    sphere-wall where the block has a wall line: against the analytic pull-off of that wall, the
+    rig's plate or the parameter file's wall section, row["wall_target_force_N"])."""
     lines = block(row, p)
     ntypes = 1 if row["code"] == "lammps" else 2
-    E_eff = p["particle.youngs_modulus_Pa"] / (2.0 * (1.0 - p["particle.poisson_ratio"] ** 2))
+    R, E, nu = p["particle.radius_m"], p["particle.youngs_modulus_Pa"], p["particle.poisson_ratio"]
     out = []
-    scenes = [("sphere-sphere", True, row["target_force_N"], p["particle.radius_m"] / 2.0)]
+    scenes = [("sphere-sphere", True, row["target_force_N"], contact.effective_radius(R, R),
+               contact.effective_modulus(E, nu, E, nu))]
     if row.get("wall_value") is not None:
-        scenes.append(("sphere-wall", False, row["wall_target_force_N"], p["particle.radius_m"]))
-    for name, pair, target, R_eff in scenes:
+        scenes.append(("sphere-wall", False, row["wall_target_force_N"], contact.effective_radius(R),
+                       contact.effective_modulus(E, nu, row["wall_youngs_modulus_Pa"], row["wall_poisson_ratio"])))
+    for name, pair, target, R_eff, E_eff in scenes:
         # the Hertz overlap at the target force: the scale of the travel
-        delta_ref = (3.0 * target / (4.0 * E_eff * math.sqrt(R_eff))) ** (2.0 / 3.0)
+        delta_ref = contact.hertz_overlap_for_force(target, E_eff, R_eff)
         force = run_scene(row["code"], "\n".join(_scene(row["code"], p, lines, pair, delta_ref, ntypes)) + "\n")
-        out.append({"scene": name, "force_N": force, "target_N": target, "relative": force / target - 1.0})
+        out.append(verification(name, force, target))
     return out
+
+
+#: The relative difference a verification passes at (the issue's "within 1e-4 of the target").
+VERIFY_TOLERANCE = 1e-4
+
+
+def verification(scene, force_N, target_N):
+    """One verification record: the code's force, the target, the relative difference and pass."""
+    rel = force_N / target_N - 1.0
+    return {"scene": scene, "force_N": force_N, "target_N": target_N, "relative": rel,
+            "passed": abs(rel) <= VERIFY_TOLERANCE, "tolerance": VERIFY_TOLERANCE}
+
+
+def contact_force_at(row, p, overlap_m, pair=False):
+    """The code's normal force [N, positive repulsive] of the block's contact held at ``overlap_m``
+    (one step, no motion): the sphere-wall contact, or the sphere-sphere one with ``pair``.  It checks
+    the contact's stiffness, which the pull-off does not see."""
+    lines = block(row, p)
+    ntypes = 1 if row["code"] == "lammps" else 2
+    text = "\n".join(_scene(row["code"], p, lines, pair, overlap_m / VERIFY_START_OVERLAP, ntypes, steps=1,
+                            moving_speed=False)) + "\n"
+    return -run_scene(row["code"], text)   # run_scene returns the most tensile: minus the one force
