@@ -103,6 +103,22 @@ simulation:
   log_stride: 1               # write every step to the CSV log (the peak is tracked at every step regardless)
   max_steps: 2000000
 
+# The bulk tensile test of a periodic packing (python -m analysis bulk; docs/physics.md#bulk-tensile-test).
+# The study does not run it.  Its numerics (time step, strain rate, averaging, the preparation's
+# rates) are the schema's defaults: python -m analysis schema | grep bulk.
+bulk:
+  friction_coefficient:
+    value: 0.5
+    unit: "-"
+    source: assumed
+    note: sliding friction of glass beads in DEM studies (Table 2 is missing); the test's and, by default, the compaction's
+  consolidation_stress_Pa:
+    value: 1000.0
+    unit: Pa
+    source: assumed
+    note: the paper does not give the ring shear test's pre-shear normal stress; 1 kPa is at the low end of a ring shear tester's range
+  n_spheres: 500              # equal spheres of particle.radius_m in the periodic cell
+
 # Sweeps of the study (python -m analysis sweep lists their runs).  Runs shared by two sweeps
 # are run once.  The paper's grids, plus a log-spaced surface-energy grid down to 1e-4 J/m2,
 # where measured surface energies of glass lie.
@@ -160,3 +176,39 @@ sweeps:
     set: {simulation.law: hertz, simulation.protocol: kinematic}
     grid:
       simulation.dt_fraction: [0.02, 0.2]
+
+  # --- bulk tensile tests: run by `python -m analysis bulk`, not by the study (a sweep whose set
+  # gives bulk.test is a bulk sweep).  Every contact pulls off at F_vdW,1 unless bulk.pair_force_N.
+  # The first sweep's first configuration (rolling none) is the bulk calibration's.
+  bulk_uniaxial:
+    description: uniaxial tension at zero lateral stress, three seeds, rolling resistance from none to locked
+    set: {bulk.test: uniaxial}
+    grid:
+      bulk.seed: [1, 2, 3]
+      bulk.rolling_resistance: [none, moment, locked]
+  bulk_porosity:
+    description: denser packings, compacted with less friction (the test's friction is the same)
+    set: {bulk.test: uniaxial}
+    grid:
+      bulk.seed: [1, 2, 3]
+      bulk.compaction_friction: [0.0, 0.2]
+  bulk_isotropic:
+    description: isotropic tension
+    set: {bulk.test: isotropic}
+    grid:
+      bulk.seed: [1, 2, 3]
+  bulk_size:
+    description: 2000 spheres instead of 500
+    set: {bulk.test: uniaxial, bulk.n_spheres: 2000}
+    grid:
+      bulk.seed: [1, 2, 3]
+  bulk_rate:
+    description: the rate check, half the strain rate
+    set: {bulk.test: uniaxial, bulk.strain_rate_factor: 0.5}
+    grid:
+      bulk.seed: [1, 2, 3]
+  bulk_preparation:
+    description: the preparation's rates, a fifth of the compaction and unloading rates
+    set: {bulk.test: uniaxial, bulk.compaction_strain_rate_1_s: 2.0, bulk.unloading_strain_rate_1_s: 0.04}
+    grid:
+      bulk.seed: [1, 2, 3]

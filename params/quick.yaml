@@ -59,3 +59,14 @@ sweeps:
     grid:
       jkr.surface_energy_J_m2: [100, 170]
       simulation.dt_fraction: [0.02, 0.2]
+  # bulk tensile tests, CI-sized: 150 spheres, two seeds (python -m analysis bulk --profile quick)
+  bulk_uniaxial:
+    description: uniaxial tension of 150 spheres (quick)
+    set: {bulk.test: uniaxial, bulk.n_spheres: 150}
+    grid:
+      bulk.seed: [1, 2]
+  bulk_porosity: null
+  bulk_isotropic: null
+  bulk_size: null
+  bulk_rate: null
+  bulk_preparation: null

@@ -22,7 +22,7 @@ import time
 
 from analysis.simulation import loop, outcomes
 from analysis.simulation.context import resolve
-from analysis.simulation.runid import default_run_id
+from analysis.simulation.runid import bulk_run_id, default_run_id
 from analysis.records.summaries import summary_path, write_record
 from analysis.simulation.summary import build_summary
 
@@ -38,6 +38,9 @@ def run(p, out_dir, run_id=None, write=True, scene_hook=None):
     right after the scene is built (the benchmark adds engines with it).
     """
     import yade.config
+    if p["bulk.test"] != "off":   # a bulk tensile test, not a pull-off (yade_scripts/bulk_scene.py)
+        from . import bulk_scene
+        return bulk_scene.run(p, out_dir, run_id or bulk_run_id(p), write=write)
     wall0 = time.monotonic()
     ctx = resolve(p)
     run_id = run_id or default_run_id(p)

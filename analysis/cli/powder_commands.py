@@ -107,7 +107,7 @@ def cmd_export(args, out):
         args.params = params_file_of(os.path.dirname(os.path.abspath(path)))
     p = load_params(args)
     rows = export_mod.export_rows(load_calibration(path), p, args.code, args.material_modulus)
-    _attach_band(rows, os.path.dirname(os.path.abspath(path)))
+    _attach_band(rows, os.path.dirname(os.path.abspath(path)), p)
     _attach_blocks(rows, p, args.verify)
     if args.json:
         out.write(json.dumps(rows, indent=1, default=str) + "\n")
@@ -147,10 +147,11 @@ def _print_bond(rows, p, out):
                       % (b["ratio"], targets.BOND_MISMATCH_FACTOR, R))
 
 
-def _attach_band(rows, results_dir):
+def _attach_band(rows, results_dir, p):
     """Each row's band of our parameter, (p2.5, p50, p97.5), from the results folder's uncertainty
-    record (analysis.findings.uncertainty.read_band; None without one)."""
-    band = unc.read_band(results_dir) or {}
+    record when it was made from the parameters ``p`` (analysis.findings.uncertainty.read_band: a
+    stale record is ignored with one warning line; None without one)."""
+    band = unc.read_band(results_dir, p) or {}
     for row in rows:
         row["band"] = (band.get(row["law"]) or {}).get(row["target"])
 

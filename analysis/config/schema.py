@@ -265,6 +265,10 @@ SCHEMA = {
                                        "wall-time, no force (checked every 1024 steps); null: none", True),
 }
 
+# The bulk tensile test's keys (a pull-off run ignores them): analysis/config/bulk_schema.py.
+from analysis.config.bulk_schema import BULK_SCHEMA  # noqa: E402 - needs Spec and the checks above
+SCHEMA.update(BULK_SCHEMA)
+
 
 #: Sections that change no run: kept out of the resolved run parameters (analysis.config.params
 #: puts them into ``Params.wall``), so that run ids, the results folder's identity

@@ -179,8 +179,28 @@ def _targets_of(p, fixed):
     return targets
 
 
-def expand(p, names=None):
-    """All runs of the sweeps of resolved params ``p`` (or of the sweeps in ``names``).
+#: The two kinds of sweep: pull-off runs (the study's) and bulk tensile tests (``python -m
+#: analysis bulk``): a sweep whose ``set`` gives ``bulk.test`` other than off is a bulk sweep.
+SWEEP_KINDS = ("pulloff", "bulk")
+
+
+def sweep_kind(sweep):
+    """``bulk`` for a sweep that sets ``bulk.test`` (not off), else ``pulloff``."""
+    fixed = (sweep or {}).get("set") or {} if isinstance(sweep, dict) else {}
+    return "bulk" if str(fixed.get("bulk.test", "off")) != "off" else "pulloff"
+
+
+def bulk_run_id_for(overrides):
+    """A readable, deterministic id of a bulk test from its overrides: bulk-<test>-<key><value>..."""
+    test = overrides.get("bulk.test", "default")
+    rest = [_token(k, v) for k, v in sorted(overrides.items()) if k != "bulk.test"]
+    text = "-".join(["bulk", str(test)] + rest)
+    return "".join(c if (c.isalnum() or c in "-_.+") else "_" for c in text)
+
+
+def expand(p, names=None, kind="pulloff"):
+    """All runs of the sweeps of resolved params ``p`` (or of the sweeps in ``names``) of one
+    ``kind`` (SWEEP_KINDS: the study's pull-off sweeps, or the bulk sweeps).
 
     Returns a list of RunSpec, shared runs merged.  Raises ParamsError listing every problem.
     """
@@ -198,6 +218,8 @@ def expand(p, names=None):
             continue  # a profile disables a sweep by setting it to null or {}
         if not isinstance(sweep, dict):
             errors.append("%s: sweeps.%s = %r: must be a mapping" % (p.path, name, sweep))
+            continue
+        if sweep_kind(sweep) != kind:
             continue
         unknown = set(sweep) - set(SWEEP_FIELDS)
         if unknown:
@@ -226,11 +248,17 @@ def expand(p, names=None):
             except params_mod.ParamsError as exc:
                 errors.extend("%s: sweeps.%s: %s" % (p.path, name, line) for line in exc.lines)
                 continue
-            # Identify a run by its law, protocol, law parameter and time step, and any other
-            # value that differs from the base parameters: equal runs of two sweeps merge.
-            effective = {k: resolved[k] for k in _canonical_keys(resolved)}
-            effective.update((k, resolved[k]) for k in overrides if resolved[k] != p.get(k))
-            rid = run_id_for(effective)
+            if kind == "bulk":
+                # a bulk test is named by its test and every value that differs from the base
+                effective = {"bulk.test": resolved["bulk.test"]}
+                effective.update((k, resolved[k]) for k in overrides if resolved[k] != p.get(k))
+                rid = bulk_run_id_for(effective)
+            else:
+                # Identify a run by its law, protocol, law parameter and time step, and any other
+                # value that differs from the base parameters: equal runs of two sweeps merge.
+                effective = {k: resolved[k] for k in _canonical_keys(resolved)}
+                effective.update((k, resolved[k]) for k in overrides if resolved[k] != p.get(k))
+                rid = run_id_for(effective)
             if rid in by_key:
                 if name not in by_key[rid].sweeps:
                     by_key[rid].sweeps.append(name)

@@ -42,9 +42,14 @@ CRASHED = "crashed"
 #: null), ``validity_criteria`` lists the criteria crossed, the log is its header alone.  A result,
 #: not a failure (the same input gives it again).
 OUTSIDE_VALIDITY = "outside-validity"
+#: Bulk tensile test (analysis/simulation/bulk.py): the stress peaked and fell below
+#: bulk.drop_ratio x its peak (``peaked``), or the strain reached bulk.max_strain first
+#: (``max-strain``: the largest stress is a lower bound of the strength).
+PEAKED = "peaked"
+MAX_STRAIN = "max-strain"
 #: Every outcome a run's summary may carry.
 OUTCOMES = (PULLED_OFF, LIFTED_OFF, JAMMED, PLATE_BROKE_FIRST, UNSTABLE, NEVER_CONTACTED, MAX_STEPS, HELD, WALL_TIME,
-            ERROR, CRASHED, OUTSIDE_VALIDITY)
+            ERROR, CRASHED, OUTSIDE_VALIDITY, PEAKED, MAX_STRAIN)
 #: Outcomes of a run refused before its first step, whose log legitimately has no data row.
 NOT_RUN_OUTCOMES = (OUTSIDE_VALIDITY,)
 #: The outcomes of a run that FAILED (no result; a sweep with any exits non-zero, and a resumed
@@ -61,7 +66,8 @@ PULLOFF_OUTCOMES = (PULLED_OFF,)
 #: the status a runner's record carries (the process died); 8 outside-validity (refused before the
 #: run, no force: a caller must not take it for a valid run) (2 is a usage error: nothing was run).
 EXIT_STATUS = {PULLED_OFF: 0, LIFTED_OFF: 0, JAMMED: 0, PLATE_BROKE_FIRST: 0, NEVER_CONTACTED: 0, UNSTABLE: 3,
-               MAX_STEPS: 4, HELD: 0, ERROR: 5, WALL_TIME: 6, CRASHED: 7, OUTSIDE_VALIDITY: 8}
+               MAX_STEPS: 4, HELD: 0, ERROR: 5, WALL_TIME: 6, CRASHED: 7, OUTSIDE_VALIDITY: 8, PEAKED: 0,
+               MAX_STRAIN: 0}
 EXIT_USAGE = 2
 
 # ---------------------------------------------------------------- plate phases -----------------
@@ -111,7 +117,9 @@ START_PREFIX = "RUN-START "
 #: The summary fields that line carries.
 HEADLINE = ("run_id", "law", "protocol", "outcome", "stable", "exit_status", "peak_tensile_force_N",
             "peak_overlap_m", "reference_force_N", "relative_error", "signed_relative_error", "max_overlap_m",
-            "dt_fraction", "steps", "wall_time_s", "summary_path", "curve_max_relative_deviation")
+            "dt_fraction", "steps", "wall_time_s", "summary_path", "curve_max_relative_deviation",
+            # a bulk tensile test's (analysis/simulation/bulk.py; absent from a pull-off's line)
+            "peak_stress_Pa", "strength_ratio")
 
 # ---------------------------------------------------------------- laws -------------------------
 # The model vocabulary lives in the physics layer (a leaf too); re-exported for the records' readers.

@@ -20,7 +20,7 @@ import os
 from analysis.errors import InputError
 from analysis.records import parameter_set
 from analysis.records.parameter_set import FILE_NAME  # noqa: F401 - the record's file name, for callers
-from analysis.simulation.runid import HASH_NEUTRAL
+from analysis.simulation.runid import is_neutral
 #: Keys that change no result (bookkeeping of the run, not physics or numerics).
 BOOKKEEPING = ("simulation.max_wall_time_s",)
 #: The command-line option that replaces a folder's parameter set.
@@ -45,7 +45,7 @@ def identity(p):
     """The physical identity of resolved params ``p``: {key: value}, JSON-ready."""
     skip = swept_keys(p) | set(BOOKKEEPING)
     # parameters added later, at their "as before" value: earlier results folders keep their identity
-    skip |= {k for k, v in HASH_NEUTRAL.items() if k in p and p[k] == v}
+    skip |= {k for k in p if is_neutral(k, p)}
     return json.loads(json.dumps({k: p[k] for k in sorted(p) if k not in skip}))
 
 

@@ -11,14 +11,18 @@ from analysis.config.params import ParamsError
 from analysis.records import summaries
 from analysis.records.schema import FAILURE_OUTCOMES
 from analysis.run.errors import RunnerError
+from analysis.simulation.runid import is_neutral
 
 
 def same_params(summary, resolved):
-    """Whether ``summary`` was made from the resolved parameters ``resolved``."""
+    """Whether ``summary`` was made from the resolved parameters ``resolved`` (a key the summary
+    lacks counts as equal when it is neutral: analysis.simulation.runid.is_neutral)."""
     stored = summary.get("params")
     if not isinstance(stored, dict):
         return False
     for key, value in resolved.items():
+        if key not in stored and is_neutral(key, resolved):
+            continue   # a key added after the summary was written, at its "as before" value
         if stored.get(key) != value:
             return False
     return True

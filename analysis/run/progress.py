@@ -27,12 +27,16 @@ class Progress:
         elapsed = time.monotonic() - self.start
         rate = elapsed / self.done
         eta = rate * (self.total - self.done)
-        force = result.get("peak_tensile_force_N")
-        err = result.get("relative_error")
-        self.stream.write("[%*d/%d] %-60s %-18s F=%-11s err=%-9s | failed: %d | ETA %s\n" % (
+        if result.get("peak_stress_Pa") is not None:   # a bulk test: its strength and eq (2)'s ratio
+            value, ratio = result["peak_stress_Pa"], result.get("strength_ratio")
+            shown = "sigma=%-11s /eq2=%-7s" % ("%.4g" % value, "%.3g" % ratio if ratio is not None else "-")
+        else:
+            force, err = result.get("peak_tensile_force_N"), result.get("relative_error")
+            shown = "F=%-11s err=%-9s" % ("%.4g" % force if force is not None else "-",
+                                          "%.2g" % err if err is not None else "-")
+        self.stream.write("[%*d/%d] %-60s %-18s %s | failed: %d | ETA %s\n" % (
             len(str(self.total)), self.done, self.total, (result.get("run_id") or "?")[:60],
-            result.get("outcome", "?"), "%.4g" % force if force is not None else "-",
-            "%.2g" % err if err is not None else "-", self.failures, fmt_time(eta)))
+            result.get("outcome", "?"), shown, self.failures, fmt_time(eta)))
         self.stream.flush()
 
 

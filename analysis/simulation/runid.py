@@ -19,10 +19,21 @@ HASH_NEUTRAL = {"simulation.socket_shape": "pyramid", "simulation.hole_radius_m"
                 "simulation.settle_kinetic_energy_ratio": 1e-4, "simulation.settle_acceleration_ratio": 1e-2}
 
 
+#: The prefix of the bulk tensile test's keys: a pull-off run (``bulk.test`` off) ignores them.
+BULK_PREFIX = "bulk."
+
+
+def is_neutral(key, p):
+    """Whether ``key`` of params ``p`` is left out of a run's hash and a folder's identity: a
+    HASH_NEUTRAL key at its "as before" value, or a ``bulk.*`` key of a pull-off run."""
+    if key.startswith(BULK_PREFIX):
+        return p.get("bulk.test", "off") == "off"
+    return key in HASH_NEUTRAL and p[key] == HASH_NEUTRAL[key]
+
+
 def params_hash(p):
-    """First 8 hex digits of the SHA-1 of the parameters as sorted JSON (HASH_NEUTRAL values left out)."""
-    text = json.dumps({k: p[k] for k in sorted(p) if k not in HASH_NEUTRAL or p[k] != HASH_NEUTRAL[k]},
-                      sort_keys=True, default=str)
+    """First 8 hex digits of the SHA-1 of the parameters as sorted JSON (neutral keys left out: is_neutral)."""
+    text = json.dumps({k: p[k] for k in sorted(p) if not is_neutral(k, p)}, sort_keys=True, default=str)
     return hashlib.sha1(text.encode()).hexdigest()[:8]
 
 
@@ -43,5 +54,15 @@ def default_run_id(p):
     else:
         parts.append("dtf" + _fmt(p["simulation.dt_fraction"]))
     parts.append(params_hash(p))
+    text = "_".join(parts)
+    return "".join(c if (c.isalnum() or c in "-_.+") else "_" for c in text)
+
+
+def bulk_run_id(p):
+    """File stem of a bulk test, e.g. bulk_uniaxial_N500_s1_rr-none_mu0.5_F1.07e-06_3f2a9c1b."""
+    force = p["bulk.pair_force_N"]
+    parts = ["bulk", p["bulk.test"], "N%d" % p["bulk.n_spheres"], "s%d" % p["bulk.seed"],
+             "rr-" + p["bulk.rolling_resistance"], "mu" + _fmt(p["bulk.friction_coefficient"]),
+             "F" + (_fmt(force) if force is not None else "vdW1"), params_hash(p)]
     text = "_".join(parts)
     return "".join(c if (c.isalnum() or c in "-_.+") else "_" for c in text)

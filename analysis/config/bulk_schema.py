@@ -1,0 +1,84 @@
+"""The ``bulk.*`` keys: the bulk tensile test of a periodic packing (docs/physics.md#bulk-tensile-test).
+
+A run is a bulk test when ``bulk.test`` is not ``off``; a pull-off run ignores every ``bulk.*``
+key, and they are left out of its hash and of a results folder's identity
+(analysis.simulation.runid.is_neutral), so the runs of earlier studies keep their ids.
+Merged into analysis.config.schema.SCHEMA.
+"""
+from analysis.config.schema import Spec, _at_least_one, _choice, _non_negative, _open_unit, _positive
+
+#: The bulk tests: off (a pull-off run), uniaxial (tension along z at zero lateral stress),
+#: isotropic (equal tension on the three axes).
+BULK_TESTS = ("off", "uniaxial", "isotropic")
+#: Rolling resistance at the contacts: none (free rolling), moment (YADE's Mindlin moment law: a
+#: rolling stiffness and a plastic limit eta R |F_n|), locked (no particle rotates: the upper bound).
+ROLLING_RESISTANCES = ("none", "moment", "locked")
+
+
+def _at_least_ten(v):
+    return None if v >= 10 else "must be >= 10 (a packing, not a cluster)"
+
+
+BULK_SCHEMA = {
+    "bulk.test": Spec(str, "-", _choice(BULK_TESTS), "off",
+                      "bulk tensile test of a periodic packing: off (the run is a pull-off), uniaxial (strain "
+                      "rate along z, zero lateral stress) or isotropic (the same strain rate on x, y, z)"),
+    "bulk.n_spheres": Spec(int, "-", _at_least_ten, 500, "number of equal spheres (radius particle.radius_m)"),
+    "bulk.seed": Spec(int, "-", _non_negative, 1, "random seed of the initial cloud (a fixed seed repeats the run)"),
+    "bulk.pair_force_N": Spec(float, "N", _positive, None,
+                              "pull-off force of every contact (DMT through Mindlin's adhesion: 4 pi gamma R*, "
+                              "R* = R/2); null: the target F_vdW,1 of eq (2)", True, plausible=(1e-12, 1.0)),
+    "bulk.friction_coefficient": Spec(float, "-", _non_negative, 0.5,
+                                      "sliding friction coefficient of the test (tan of YADE's frictionAngle)"),
+    "bulk.compaction_friction": Spec(float, "-", _non_negative, None,
+                                     "friction during the compaction, the porosity's knob (0 gives the densest "
+                                     "random packing, about 0.36; null: bulk.friction_coefficient)", True),
+    "bulk.consolidation_stress_Pa": Spec(float, "Pa", _positive, 1000.0,
+                                         "isotropic stress of the compaction, without adhesion (the ring shear "
+                                         "test's pre-shear stress where known)", plausible=(1e-2, 1e7)),
+    "bulk.compaction_strain_rate_1_s": Spec(float, "1/s", _positive, 10.0,
+                                            "largest strain rate of the cell during the compaction (YADE's "
+                                            "PeriTriaxController.maxStrainRate): the preparation's speed"),
+    "bulk.unloading_strain_rate_1_s": Spec(float, "1/s", _positive, 0.2,
+                                           "largest strain rate of the cell during the unloading to zero stress "
+                                           "(slow: a fast unloading throws contacts open before the adhesion can "
+                                           "hold them)"),
+    "bulk.initial_porosity": Spec(float, "-", _open_unit, 0.75,
+                                  "porosity of the random cloud the compaction starts from (a random cloud of equal spheres cannot be much denser: 0.7 fails to place 500)"),
+    "bulk.rolling_resistance": Spec(str, "-", _choice(ROLLING_RESISTANCES), "none",
+                                    "rolling resistance: none, moment (bulk.rolling_friction_coefficient, "
+                                    "bulk.rolling_stiffness_ratio) or locked (rotations blocked)"),
+    "bulk.rolling_friction_coefficient": Spec(float, "-", _non_negative, 0.1,
+                                              "moment only: plastic limit of the rolling moment eta R |F_n| "
+                                              "(YADE's Ip2_FrictMat_FrictMat_MindlinPhys.eta; EDEM's rolling "
+                                              "friction is the same kind of limit)"),
+    "bulk.rolling_stiffness_ratio": Spec(float, "-", _positive, 0.25,
+                                         "moment only: rolling stiffness k_r = ratio x k_n R^2, k_n the Hertz "
+                                         "stiffness at the overlap where Hertz equals the pair force"),
+    "bulk.dt_fraction": Spec(float, "-", _positive, 0.3, "time step as a fraction of the Rayleigh step (eq 11)"),
+    "bulk.inertial_number": Spec(float, "-", _positive, 1e-3,
+                                 "sets the strain rate: I = rate d sqrt(rho / sigma_ref), sigma_ref = "
+                                 "bulk.reference_strength_ratio x eq (2)'s strength"),
+    "bulk.reference_strength_ratio": Spec(float, "-", _positive, 0.1,
+                                          "the stress scale of the strain rate, as a fraction of eq (2)'s strength "
+                                          "(the probes measured about a tenth)"),
+    "bulk.strain_rate_factor": Spec(float, "-", _positive, 1.0,
+                                    "multiplies the strain rate (0.5: the rate halving of the quasi-static check)"),
+    "bulk.max_inertial_number": Spec(float, "-", _positive, 1e-2,
+                                     "quasi-static check: the run is flagged when the inertial number at its "
+                                     "measured peak stress exceeds this"),
+    "bulk.local_damping": Spec(float, "-", lambda v: None if 0.0 <= v < 1.0 else "must lie in [0, 1)", 0.2,
+                               "YADE's NewtonIntegrator (Cundall) damping: removes the kinetic energy a "
+                               "quasi-static test does not need"),
+    "bulk.sample_steps": Spec(int, "-", _at_least_one, 20, "steps between two stress samples"),
+    "bulk.smoothing_samples": Spec(int, "-", _at_least_one, 10,
+                                   "samples averaged into one logged row (the peak is taken on these rows: the "
+                                   "instantaneous stress of a few hundred spheres fluctuates)"),
+    "bulk.max_strain": Spec(float, "-", _positive, 0.02, "end of the test: this strain along the loading axis"),
+    "bulk.drop_ratio": Spec(float, "-", _open_unit, 0.5,
+                            "end of the test: the stress fell below this x its peak after the peak"),
+    "bulk.lateral_gain": Spec(float, "-", _positive, 0.5,
+                              "uniaxial only: lateral strain-rate change per row, in axial rates per unit "
+                              "lateral stress / reference stress (the zero-lateral-stress control)"),
+    "bulk.max_steps": Spec(int, "-", _at_least_one, 3_000_000, "hard cap on the time steps of all stages"),
+}

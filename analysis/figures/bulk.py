@@ -1,0 +1,105 @@
+"""Figures of the bulk tensile tests: the stress-strain curves, and sigma_DEM / sigma_t(eq 2)
+against the packing's porosity, per rolling resistance (analysis.findings.bulk computed them)."""
+import os
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from analysis.records import bulk_record  # noqa: E402
+
+ROLLING_MARKERS = {"none": "o", "moment": "s", "locked": "^"}
+ROLLING_COLORS = {"none": "tab:blue", "moment": "tab:orange", "locked": "tab:green"}
+
+
+def _save(fig, out_dir, name):
+    os.makedirs(out_dir, exist_ok=True)
+    png = os.path.join(out_dir, name + ".png")
+    fig.savefig(png, dpi=130, bbox_inches="tight")
+    fig.savefig(os.path.join(out_dir, name + ".pdf"), bbox_inches="tight")
+    plt.close(fig)
+    return png
+
+
+def stress_strain(df, runs_dir, out_dir):
+    """Each uniaxial and isotropic test's loading stress against strain, normalised by eq (2)'s
+    strength at its porosity, coloured by rolling resistance."""
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
+    drawn = 0
+    for ax, test in zip(axes, ("uniaxial", "isotropic")):
+        sub = df[df["test"] == test]
+        seen = set()
+        for _, r in sub.iterrows():
+            try:
+                log = bulk_record.read_bulk_log(runs_dir, r["run_id"])
+            except (OSError, ValueError):
+                continue
+            if not r["rumpf_molerus_strength_Pa"]:
+                continue
+            label = None if r["rolling"] in seen else "rolling: %s" % r["rolling"]
+            seen.add(r["rolling"])
+            ax.plot(100 * log["strain"], log["loading_stress_Pa"] / r["rumpf_molerus_strength_Pa"],
+                    color=ROLLING_COLORS.get(r["rolling"], "grey"), lw=0.8, alpha=0.8, label=label)
+            drawn += 1
+        ax.axhline(1.0, color="k", ls="--", lw=0.8)
+        ax.set_title("%s tension (%d tests)" % (test, len(sub)))
+        ax.set_xlabel("strain [%]")
+        ax.grid(alpha=0.3)
+        if seen:
+            ax.legend(fontsize=8)
+    axes[0].set_ylabel("stress / eq (2)'s $\\sigma_t$ at the packing's porosity")
+    axes[0].text(0.02, 0.95, "dashed: eq (2), $F(1-\\varepsilon)/(\\varepsilon d^2)$", transform=axes[0].transAxes,
+                 fontsize=8, va="top")
+    return _save(fig, out_dir, "bulk_stress_strain") if drawn else None
+
+
+def ratio_against_porosity(df, out_dir):
+    """sigma_DEM / sigma_t(eq 2) of each test against its porosity, by rolling resistance and test."""
+    ok = df[df["strength_ratio"].notna()]
+    if not len(ok):
+        return None
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    for (rolling, test), g in ok.groupby(["rolling", "test"]):
+        ax.scatter(g["porosity"], g["strength_ratio"], marker=ROLLING_MARKERS.get(rolling, "x"),
+                   facecolors=ROLLING_COLORS.get(rolling, "grey") if test == "uniaxial" else "none",
+                   edgecolors=ROLLING_COLORS.get(rolling, "grey"), label="%s, rolling %s (%d)" % (test, rolling, len(g)))
+    ax.axhline(1.0, color="k", ls="--", lw=0.8, label="eq (2)")
+    ax.set_yscale("log")
+    ax.set_xlabel("porosity $\\varepsilon$ of the unloaded packing")
+    ax.set_ylabel("$\\sigma_{DEM} / \\sigma_t$(eq 2)")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7, loc="lower right")
+    ax.set_title("Bulk strength of packings whose contacts pull off at F")
+    return _save(fig, out_dir, "bulk_ratio")
+
+
+def calibration(cal, out_dir):
+    """The bulk calibration's iterations: mean strength against pair force, the target line."""
+    its = (cal or {}).get("iterations") or []
+    if not its:
+        return None
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    for k, it in enumerate(its):
+        ax.scatter([it["pair_force_N"]] * len(it["strengths_Pa"]), it["strengths_Pa"], color="tab:blue", s=12)
+        ax.scatter([it["pair_force_N"]], [it["mean_strength_Pa"]], color="k", marker="_", s=200)
+        ax.annotate(str(k + 1), (it["pair_force_N"], it["mean_strength_Pa"]), fontsize=8, xytext=(4, 4),
+                    textcoords="offset points")
+    ax.axhline(cal["target_strength_Pa"], color="tab:red", ls="--", lw=1, label="measured $\\sigma_t$ (eq 1)")
+    if cal.get("pair_force_F_vdW1_N"):
+        ax.axvline(cal["pair_force_F_vdW1_N"], color="grey", ls=":", lw=1, label="$F_{vdW,1}$ (eq 2)")
+    if cal.get("pair_force_N"):
+        ax.axvline(cal["pair_force_N"], color="tab:green", lw=1, label="bulk-corrected F")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("pair pull-off force F [N]")
+    ax.set_ylabel("packing strength [Pa] (dots: seeds, bars: mean)")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    return _save(fig, out_dir, "bulk_calibration")
+
+
+def draw(df, runs_dir, out_dir, cal=None):
+    """Every bulk figure; returns {name: png path or None}."""
+    return {"bulk_stress_strain": stress_strain(df, runs_dir, out_dir),
+            "bulk_ratio": ratio_against_porosity(df, out_dir),
+            "bulk_calibration": calibration(cal, out_dir)}
