@@ -58,7 +58,8 @@ def _packing_state(O, utils, bp):
     return {"porosity": bulk_physics.porosity(solid, O.cell.volume), "contacts": len(pairs),
             "coordination": bulk_physics.coordination(len(pairs), len(O.bodies)),
             "mechanical_coordination": z_mech, "rattlers": rattlers,
-            "stress_Pa": [float(s[0, 0]), float(s[1, 1]), float(s[2, 2])], "cell_size_m": float(O.cell.hSize[2, 2])}
+            "stress_Pa": [float(s[0, 0]), float(s[1, 1]), float(s[2, 2])],
+            "cell_size_m": [float(O.cell.hSize[k, k]) for k in range(3)], "cell_volume_m3": float(O.cell.volume)}
 
 
 def _build(bp):

@@ -103,9 +103,9 @@ def loglog_slope(forces_N, strengths_Pa):
     """d ln sigma / d ln F between the points given (least squares); 1.0 with fewer than two forces."""
     x = np.log(np.asarray(forces_N, dtype=float))
     y = np.log(np.asarray(strengths_Pa, dtype=float))
-    if len(np.unique(x)) < 2:
-        return 1.0
-    return float(np.polyfit(x, y, 1)[0])
+    if len(x) < 2 or float(x.max() - x.min()) < 1e-9:
+        return 1.0   # one force (or forces equal to 1e-9): no slope to measure
+    return float(np.polyfit(x - x.mean(), y, 1)[0])
 
 
 def next_force(history, target_Pa):

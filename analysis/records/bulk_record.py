@@ -24,6 +24,37 @@ BULK_LOG_COLUMN_DOC = {
     "unbalanced_force": "-; YADE's utils.unbalancedForce() at the end of the row",
 }
 BULK_LOG_COLUMNS = tuple(BULK_LOG_COLUMN_DOC)
+#: Every key of a bulk test's summary (analysis.simulation.bulk.summary): "unit; meaning".
+BULK_SUMMARY_FIELD_DOC = {
+    "run_id": "text; the test's id (the file stem of its summary and log)",
+    "kind": "text; bulk",
+    "test": "text; uniaxial or isotropic",
+    "outcome": "text; peaked, max-strain or unstable (analysis.records.schema)",
+    "outcome_reason": "text; why the preparation did not converge, or null",
+    "stable": "bool; false for an unstable test",
+    "peak_stress_Pa": "Pa; the largest averaged loading stress: the packing's tensile strength",
+    "peak_strain": "-; the strain at that peak",
+    "porosity": "-; porosity of the unloaded packing",
+    "coordination": "-; 2 N_c / N of the unloaded packing",
+    "mechanical_coordination": "-; the same without rattlers (fewer than 2 contacts, removed repeatedly)",
+    "rattlers": "-; number of rattlers",
+    "rumpf_molerus_strength_Pa": "Pa; eq (2)'s strength F (1 - eps) / (eps d^2) at the packing's eps and d",
+    "rumpf_strength_Pa": "Pa; Rumpf's (1 - eps) z F / (pi d^2) with the measured z",
+    "strength_ratio": "-; peak_stress_Pa / rumpf_molerus_strength_Pa",
+    "coordination_porosity_product": "-; z eps (eq (2) equals Rumpf's form where it is pi)",
+    "measured_strength_Pa": "Pa; sigma_t of eq (1) from the parameter file's C and phi",
+    "inertial_number_at_peak": "-; strain rate d sqrt(rho / peak stress)",
+    "quasi_static": "bool; inertial_number_at_peak <= bulk.max_inertial_number",
+    "rows": "-; logged rows of the tension stage",
+    "stages": "dict; compaction and unloading (porosity, contacts, coordination, stress, steps, converged; "
+              "the unloading's adhesion_relative_difference) and tension (steps, strain rate)",
+    "wall_time_s": "s; wall-clock time of the whole test",
+    "yade_version": "text; YADE's version",
+    "plan": "dict; the resolved plan (analysis.simulation.bulk.BulkPlan.as_dict)",
+    "params": "dict; every resolved parameter",
+    "steps": "-; time steps of all stages",
+    "summary_path": "text; where the summary was written (not stored in the file)",
+}
 #: The summary's kind (a pull-off summary has none).
 BULK_KIND = "bulk"
 
