@@ -143,6 +143,11 @@ def _run_study(p, results_dir, jobs, force, runner_mode, stream, out, tolerance,
     if stab_md:
         extra.append(("Numerical stability", stab_md, "yade -n -x yade_scripts/stability_map.py%s --params %s --out %s"
                       % (" --quick" if quick_map else "", _shown(p.path), _shown(results_dir))))
+    bulk_md = os.path.join(results_dir, "bulk", "bulk.md")
+    if os.path.exists(bulk_md):   # written by `python -m analysis bulk` (analysis/bulk_study.py); not run here
+        from analysis.report.bulk_section import TITLE as BULK_TITLE
+        extra.append((BULK_TITLE, bulk_md, "python -m analysis bulk --params %s --results-dir %s"
+                      % (_shown(p.path), _shown(results_dir))))
 
     step("report")
     written = report.write_report(results_dir, df, cal, {"table": table, "summary": summary, "tolerance": tolerance},

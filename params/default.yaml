@@ -111,7 +111,7 @@ bulk:
     value: 0.5
     unit: "-"
     source: assumed
-    note: sliding friction of glass beads in DEM studies (Table 2 is missing); the test's and, by default, the compaction's
+    note: a usual DEM sliding friction (Table 2 is missing); the test's and, by default, the compaction's
   consolidation_stress_Pa:
     value: 1000.0
     unit: Pa
@@ -186,6 +186,12 @@ sweeps:
     grid:
       bulk.seed: [1, 2, 3]
       bulk.rolling_resistance: [none, moment, locked]
+  bulk_rolling_test_only:
+    description: rolling resistance in the tension only, on the packings prepared with free rolling
+    set: {bulk.test: uniaxial, bulk.rolling_in_preparation: false}
+    grid:
+      bulk.seed: [1, 2, 3]
+      bulk.rolling_resistance: [moment, locked]
   bulk_porosity:
     description: denser packings, compacted with less friction (the test's friction is the same)
     set: {bulk.test: uniaxial}

@@ -65,6 +65,7 @@ sweeps:
     set: {bulk.test: uniaxial, bulk.n_spheres: 150}
     grid:
       bulk.seed: [1, 2]
+  bulk_rolling_test_only: null
   bulk_porosity: null
   bulk_isotropic: null
   bulk_size: null

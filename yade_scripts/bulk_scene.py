@@ -79,13 +79,14 @@ def _build(bp):
         raise RuntimeError("the random cloud holds %d spheres, not bulk.n_spheres = %d (raise bulk.initial_porosity)"
                            % (made, bp.n_spheres))
     cloud.toSimulation(material=mat)
-    if bp.rolling == "locked":
-        for b in O.bodies:
-            b.state.blockedDOFs = "XYZ"
+    if bp.rolling == "locked" and bp.rolling_in_preparation:
+        _lock_rotations(O)
     moment = bp.rolling == "moment"
     ip2 = yade.Ip2_FrictMat_FrictMat_MindlinPhys(gamma=0.0, krot=bp.rolling_stiffness_N_m if moment else 0.0,
                                                  eta=bp.rolling_friction if moment else 0.0)
-    law = yade.Law2_ScGeom_MindlinPhys_Mindlin(includeAdhesion=True, includeMoment=moment)
+    # every contact gets its rolling stiffness and limit at creation (Ip2); the law computes the
+    # moment from the stage bulk.rolling_in_preparation says (_rolling_on)
+    law = yade.Law2_ScGeom_MindlinPhys_Mindlin(includeAdhesion=True, includeMoment=moment and bp.rolling_in_preparation)
     tri = yade.PeriTriaxController(dynCell=True, stressMask=7, goal=(-bp.consolidation_stress_Pa,) * 3,
                                    maxStrainRate=(bp.compaction_strain_rate_1_s,) * 3, maxUnbalanced=1e-3, relStressTol=1e-2,
                                    absStressTol=1e-2 * bp.consolidation_stress_Pa, globUpdate=5,
@@ -95,6 +96,25 @@ def _build(bp):
                  yade.InteractionLoop([yade.Ig2_Sphere_Sphere_ScGeom6D()], [ip2], [law]), tri, newton]
     O.dt = bp.dt_s
     return O, ip2, tri
+
+
+def _lock_rotations(O):
+    for b in O.bodies:
+        b.state.blockedDOFs = "XYZ"
+        b.state.angVel = (0.0, 0.0, 0.0)
+
+
+def _rolling_on(O, bp):
+    """Rolling resistance for the tension when the preparation had none (bulk.rolling_in_preparation false)."""
+    import yade
+    if bp.rolling_in_preparation or bp.rolling == "none":
+        return
+    if bp.rolling == "locked":
+        _lock_rotations(O)
+    else:
+        for e in O.engines:
+            if isinstance(e, yade.InteractionLoop):
+                e.lawDispatcher.functors[0].includeMoment = True
 
 
 #: Set by PeriTriaxController's doneHook (a string of Python run in YADE's namespace).
@@ -176,6 +196,7 @@ def run(p, out_dir, run_id, write=True):
     stages["unloading"] = dict(state, steps=steps, converged=ok, adhesion_relative_difference=_adhesion_check(O, bp))
     bp.set_porosity(state["porosity"])
     O.engines = [e for e in O.engines if not isinstance(e, yade.PeriTriaxController)]
+    _rolling_on(O, bp)
     curve, rows, steps = _tension(O, utils, bp, yade.Matrix3)
     stages["tension"] = {"steps": steps, "strain_rate_1_s": bp.strain_rate_1_s}
     reason = None

@@ -108,6 +108,8 @@ def cmd_export(args, out):
     p = load_params(args)
     rows = export_mod.export_rows(load_calibration(path), p, args.code, args.material_modulus)
     _attach_band(rows, os.path.dirname(os.path.abspath(path)), p)
+    bulk = _bulk_rows(os.path.dirname(os.path.abspath(path)), p, args)
+    rows += bulk
     _attach_blocks(rows, p, args.verify)
     if args.json:
         out.write(json.dumps(rows, indent=1, default=str) + "\n")
@@ -116,6 +118,7 @@ def cmd_export(args, out):
         for line in export_mod.format_rows(rows):
             out.write(line + "\n")
         _print_band(rows, out)
+        _print_bulk(bulk, out)
         _print_bond(rows, p, out)
         _print_blocks(rows, out)
     failed = [v for r in rows for v in r.get("verification") or () if not v["passed"]]
@@ -123,6 +126,43 @@ def cmd_export(args, out):
         sys.stderr.write("export --verify: %d of the code's pull-offs differ from their target by more than %g "
                          "(see the verification lines)\n" % (len(failed), failed[0]["tolerance"]))
         return 1
+
+
+def _bulk_rows(results_dir, p, args):
+    """Rows of the bulk-corrected values (target F_bulk), when the results folder holds a bulk
+    calibration (``python -m analysis bulk``): the same conversions as the pair values."""
+    from analysis.records import bulk_record
+    cal = bulk_record.read_bulk_calibration(results_dir)
+    if cal is None:
+        return []
+    rows = export_mod.export_rows(bulk_record.as_calibration(cal), p, args.code, args.material_modulus)
+    by_law = {r["law"]: r for r in bulk_record.as_calibration(cal)["results"]}
+    for row in rows:
+        row["band"] = None
+        row["bulk_band"] = by_law[row["law"]]["bulk_band"]
+        row["correction_factor"] = cal.get("correction_factor")
+        row["bulk_converged"] = bool(cal.get("converged"))
+    return rows
+
+
+def _print_bulk(rows, out):
+    """What the bulk-corrected values are, beside the pair ones."""
+    if not rows:
+        out.write("Bulk-corrected values: none in this results folder (python -m analysis bulk makes them: the pair "
+                  "force whose DEM packing reaches the measured tensile strength)\n")
+        return
+    r0 = rows[0]
+    out.write("Bulk-corrected values (target F_bulk = %.4g N = %.3g x F_vdW,1%s): the pair values above reproduce the "
+              "interparticle force eq (2) infers from the measured strength; these reproduce the measured strength "
+              "itself in a DEM packing of the DEM particles (docs/physics.md#bulk-tensile-test):\n"
+              % (r0["target_force_N"], r0["correction_factor"] or float("nan"),
+                 "" if r0["bulk_converged"] else ", NOT converged"))
+    for r in rows:
+        if r.get("value") is None:
+            continue
+        out.write("  %-7s %-28s %-22s %.4g %s (ours %.4g; seed range %.3g-%.3g)\n"
+                  % (r["law"], r.get("model") or "-", r.get("parameter") or "-", r["value"], r.get("unit") or "",
+                     r["ours"], r["bulk_band"][0], r["bulk_band"][1]))
 
 
 def _print_bond(rows, p, out):

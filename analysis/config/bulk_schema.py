@@ -5,7 +5,7 @@ key, and they are left out of its hash and of a results folder's identity
 (analysis.simulation.runid.is_neutral), so the runs of earlier studies keep their ids.
 Merged into analysis.config.schema.SCHEMA.
 """
-from analysis.config.schema import Spec, _at_least_one, _choice, _non_negative, _open_unit, _positive
+from analysis.config.spec import Spec, _at_least_one, _choice, _non_negative, _open_unit, _positive
 
 #: The bulk tests: off (a pull-off run), uniaxial (tension along z at zero lateral stress),
 #: isotropic (equal tension on the three axes).
@@ -48,6 +48,11 @@ BULK_SCHEMA = {
     "bulk.rolling_resistance": Spec(str, "-", _choice(ROLLING_RESISTANCES), "none",
                                     "rolling resistance: none, moment (bulk.rolling_friction_coefficient, "
                                     "bulk.rolling_stiffness_ratio) or locked (rotations blocked)"),
+    "bulk.rolling_in_preparation": Spec(bool, "-", lambda v: None, True,
+                                        "true: the rolling resistance acts from the cloud on, as in a DEM simulation "
+                                        "of the powder (the packing itself changes); false: only in the tension, on "
+                                        "the packing prepared with free rolling (the same packing for every rolling "
+                                        "resistance)"),
     "bulk.rolling_friction_coefficient": Spec(float, "-", _non_negative, 0.1,
                                               "moment only: plastic limit of the rolling moment eta R |F_n| "
                                               "(YADE's Ip2_FrictMat_FrictMat_MindlinPhys.eta; EDEM's rolling "

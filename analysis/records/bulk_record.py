@@ -95,3 +95,36 @@ def read_bulk_log(runs_dir, run_id):
     """A bulk test's log as a pandas DataFrame."""
     import pandas as pd
     return pd.read_csv(log_path(runs_dir, run_id))
+
+
+#: The bulk-corrected calibration's record, under the results folder (analysis/bulk_study.py).
+BULK_CALIBRATION = os.path.join("bulk", "bulk_calibration.json")
+#: The target name of a bulk-corrected value in the export (beside F_vdW1 and F_vdW2).
+BULK_TARGET = "F_bulk"
+#: Our law parameters in the record, per law.
+_LAW_KEYS = {"jkr": "jkr.surface_energy_J_m2", "dmt": "dmt.surface_energy_J_m2", "linear": "linear.energy_density_J_m3"}
+
+
+def read_bulk_calibration(results_dir):
+    """The bulk-corrected calibration of ``results_dir`` (a dict), or None when there is none or it
+    has no pair force (the root finding failed)."""
+    import json
+    path = os.path.join(results_dir, BULK_CALIBRATION)
+    try:
+        with open(path, encoding="utf-8") as fh:
+            cal = json.load(fh)
+    except (OSError, ValueError):
+        return None
+    return cal if isinstance(cal, dict) and cal.get("pair_force_N") and cal.get("law_values") else None
+
+
+def as_calibration(cal):
+    """The bulk-corrected values in the shape of a calibration record's ``results`` (law, target
+    F_bulk, target_force_N, analytic_parameter, band): what the export converts for each code."""
+    out = []
+    for law, key in _LAW_KEYS.items():
+        out.append({"law": law, "target": BULK_TARGET, "target_force_N": cal["pair_force_N"],
+                    "analytic_parameter": cal["law_values"][key],
+                    "bulk_band": [cal["law_values_seed_min"][key], cal["law_values_seed_max"][key]],
+                    "correction_factor": cal.get("correction_factor")})
+    return {"results": out}

@@ -86,6 +86,23 @@ def _calibration_lines(cal, p):
     return out
 
 
+def _parameter_lines(p):
+    """The bulk keys of the parameter file, with unit and source (the sweeps vary some per test)."""
+    from analysis.config.bulk_schema import BULK_SCHEMA
+    prov = getattr(p, "provenance", {}) or {}
+    rows = []
+    for key, spec in BULK_SCHEMA.items():
+        if key == "bulk.test":
+            continue
+        pr = prov.get(key, {})
+        value = p[key] if isinstance(p[key], (str, bool)) or p[key] is None else number(p[key], 6)
+        src = pr.get("source") or "default"
+        rows.append([key, value, spec.unit, "**assumed**" if src == "assumed" else src, pr.get("note") or ""])
+    return ["### The test's parameters", "", "Base values (a bulk sweep sets or varies some per test: the table "
+            "above names them); `python -m analysis schema` gives each key's meaning.", "",
+            markdown_table(["key", "value", "unit", "source", "note"], rows), ""]
+
+
 def section(p, df, grouped, cal, figs, results_dir):
     """The section's Markdown (without its ``##`` heading: the report adds it)."""
     popt = " --params %s" % command_path(p.path) if getattr(p, "path", None) else ""
@@ -128,6 +145,7 @@ def section(p, df, grouped, cal, figs, results_dir):
         if path:
             out += ["![%s](%s)" % (caption, relative_path(path, results_dir).replace(os.sep, "/")), "", caption, ""]
     out += _calibration_lines(cal, p)
+    out += _parameter_lines(p)
     out += ["Tables: %s, %s; calibration: %s." % tuple(
         command_path(os.path.join(results_dir, "bulk", f)) for f in ("bulk.csv", "bulk_groups.csv",
                                                                        "bulk_calibration.json")), ""]

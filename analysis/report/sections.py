@@ -183,6 +183,10 @@ _SOURCES_OTHER = ("`measured` (a measurement of this material), `derived` (compu
                   "simulation setting of the file).")
 
 
+#: The bulk tensile test's keys (analysis/config/bulk_schema.py): not in the pull-off parameter table.
+BULK_PREFIX = "bulk."
+
+
 def parameters(params, df, paper=True):
     """The resolved parameters with the source of each value and what the sweeps varied."""
     prov = getattr(params, "provenance", {}) or {}
@@ -194,8 +198,8 @@ def parameters(params, df, paper=True):
     rows = []
     n_assumed = 0
     for key in params_mod.SCHEMA:
-        if key not in params:
-            continue
+        if key not in params or key.startswith(BULK_PREFIX):
+            continue   # the bulk test's keys change no pull-off run: its own section gives them
         pr = prov.get(key, {})
         src = pr.get("source") or "setting"
         if src == "assumed":

@@ -55,6 +55,7 @@ class BulkPlan:
         self.unloading_strain_rate_1_s = p["bulk.unloading_strain_rate_1_s"]
         self.rolling = p["bulk.rolling_resistance"]
         self.rolling_friction = p["bulk.rolling_friction_coefficient"]
+        self.rolling_in_preparation = p["bulk.rolling_in_preparation"]
         # k_n at the overlap where Hertz carries the pair force: the contact's stiffness scale
         delta_m = contact.hertz_overlap_for_force(self.pair_force_N, self.E_eff_Pa, self.pair_R_eff_m)
         self.pair_stiffness_N_m = contact.hertz_stiffness(delta_m, self.E_eff_Pa, self.pair_R_eff_m)
@@ -110,7 +111,7 @@ class BulkPlan:
 
     def as_dict(self):
         keys = ("test", "n_spheres", "seed", "pair_force_N", "pair_force_source", "dmt_surface_energy_J_m2",
-                "friction", "compaction_friction", "consolidation_stress_Pa", "rolling", "rolling_friction",
+                "friction", "compaction_friction", "consolidation_stress_Pa", "rolling", "rolling_in_preparation", "rolling_friction",
                 "rolling_stiffness_N_m", "dt_rayleigh_s", "dt_fraction", "dt_s", "strain_rate_1_s",
                 "reference_stress_Pa", "measured_strength_Pa")
         return {k: getattr(self, k) for k in keys}

@@ -16,7 +16,9 @@ def _fmt(v):
 HASH_NEUTRAL = {"simulation.socket_shape": "pyramid", "simulation.hole_radius_m": None, "simulation.plate_thickness_m": None,
                 # the settle check changes no step of a run, only its read-out's flag
                 "simulation.settle_samples": 5, "simulation.settle_force_change": 1e-2,
-                "simulation.settle_kinetic_energy_ratio": 1e-4, "simulation.settle_acceleration_ratio": 1e-2}
+                "simulation.settle_kinetic_energy_ratio": 1e-4, "simulation.settle_acceleration_ratio": 1e-2,
+                # bulk tests: added after the first bulk study, at the value that means "as before"
+                "bulk.rolling_in_preparation": True}
 
 
 #: The prefix of the bulk tensile test's keys: a pull-off run (``bulk.test`` off) ignores them.
@@ -26,8 +28,8 @@ BULK_PREFIX = "bulk."
 def is_neutral(key, p):
     """Whether ``key`` of params ``p`` is left out of a run's hash and a folder's identity: a
     HASH_NEUTRAL key at its "as before" value, or a ``bulk.*`` key of a pull-off run."""
-    if key.startswith(BULK_PREFIX):
-        return p.get("bulk.test", "off") == "off"
+    if key.startswith(BULK_PREFIX) and p.get("bulk.test", "off") == "off":
+        return True
     return key in HASH_NEUTRAL and p[key] == HASH_NEUTRAL[key]
 
 
