@@ -180,7 +180,9 @@ def cmd_validate(args, out):
     for path in paths:
         p = params_mod.load(path)
         runs = sweep.expand(p)   # the sweeps' grids too (around_targets, linspace, ...): refused here, not at run time
-        out.write("%s: valid (%d parameters, profile %s, %d runs in its sweeps)\n" % (path, len(p), p.profile, len(runs)))
+        bulk = sweep.expand(p, kind="bulk")
+        out.write("%s: valid (%d parameters, profile %s, %d runs in its sweeps%s)\n" % (
+            path, len(p), p.profile, len(runs), ", %d bulk tests (python -m analysis bulk)" % len(bulk) if bulk else ""))
 
 
 def cmd_schema(args, out):

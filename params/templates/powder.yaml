@@ -95,6 +95,16 @@ simulation:
   preload_value: 3.0                   # a preload limits k's pull-off: see the report's calibration
   gravity: auto                        # auto | on | off
 
+# --- the bulk tensile test: does a packing with these contacts reach your measured strength? -----
+# python -m analysis bulk --params DIR/params.yaml --results-dir DIR/results (the study does not
+# run it; docs/physics.md#bulk-tensile-test; every other bulk key: python -m analysis schema)
+bulk:
+  friction_coefficient:                # mu [-]: the sliding friction of your DEM model
+    {value: 0.5, unit: "-", source: assumed, note: "REPLACE: the sliding friction you use in your DEM code"}
+  consolidation_stress_Pa:             # [Pa], plausible 1e-2 - 1e7; the ring shear test's pre-shear normal stress
+    {value: 2000.0, unit: Pa, source: assumed, note: "REPLACE: the pre-shear normal stress of your ring shear test"}
+  n_spheres: 500                       # equal spheres of particle.radius_m in the periodic cell
+
 # --- sweeps aimed at the calibration, not at the paper's figures ------------------------------
 # The law-parameter grids are relative to the analytic values that reach the two targets (the
 # ones `python -m analysis targets` prints), so they follow your values: `{around_targets:
@@ -128,3 +138,11 @@ sweeps:
     grid:
       linear.energy_density_J_m3: {around_targets: [1.0, 1.0, 1]}
       simulation.dt_fraction: [0.025, 0.05, 0.1, 0.2]
+  # bulk tensile tests (python -m analysis bulk): three seeds, free and locked rolling; the first
+  # configuration (rolling none) is the bulk-corrected calibration's
+  bulk_uniaxial:
+    description: uniaxial tensile strength of a packing whose contacts pull off at F_vdW,1
+    set: {bulk.test: uniaxial}
+    grid:
+      bulk.seed: [1, 2, 3]
+      bulk.rolling_resistance: [none, locked]
