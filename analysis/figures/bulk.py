@@ -24,9 +24,13 @@ def _save(fig, out_dir, name):
 def stress_strain(df, runs_dir, out_dir):
     """Each uniaxial and isotropic test's loading stress against strain, normalised by eq (2)'s
     strength at its porosity, coloured by rolling resistance."""
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
+    tests = [t for t in ("uniaxial", "isotropic") if (df["test"] == t).any()]
+    if not tests:
+        return None
+    fig, axes = plt.subplots(1, len(tests), figsize=(5 * len(tests), 4), sharey=True, squeeze=False)
+    axes = axes[0]
     drawn = 0
-    for ax, test in zip(axes, ("uniaxial", "isotropic")):
+    for ax, test in zip(axes, tests):
         sub = df[df["test"] == test]
         seen = set()
         for _, r in sub.iterrows():
