@@ -24,6 +24,7 @@ from analysis.physics import inverse, references
 from analysis.records import bulk_record
 from analysis.records.io import atomic_write_json, atomic_write_text
 from analysis.run import runner
+from analysis.records.schema import FAILURE_OUTCOMES
 from analysis.run.progress import failure_counts
 
 #: The bulk calibration stops once the seeds' mean strength is within this of the target
@@ -85,7 +86,7 @@ def calibrate(p, base, seeds, runs_dir, target_Pa, start_force_N, jobs, force, m
         stream.write("bulk calibration, iteration %d: pair force %.4g N, %d seed(s)\n" % (it + 1, F, len(specs)))
         results, _ = runner.run(p, specs, runs_dir, jobs=jobs, force=force, mode=mode, stream=stream,
                                 scheduler=scheduler, new_parameter_set=new_parameter_set)
-        failed += [r for r in results if r.get("outcome") in ("error", "crashed", "wall-time")]
+        failed += [r for r in results if r.get("outcome") in FAILURE_OUTCOMES]
         got = [s for s in _summaries(runs_dir, [s.run_id for s in specs])
                if s.get("outcome") in bulk_findings.STRENGTH_OUTCOMES and s.get("quasi_static")]
         strengths = [s["peak_stress_Pa"] for s in got if s.get("peak_stress_Pa")]
@@ -93,7 +94,9 @@ def calibrate(p, base, seeds, runs_dir, target_Pa, start_force_N, jobs, force, m
             return {"converged": False, "reason": "no quasi-static strength at %.4g N" % F, "iterations": iterations}
         mean = sum(strengths) / len(strengths)
         history.append((F, mean))
+        porosities = [s["porosity"] for s in got if s.get("porosity") is not None]
         iterations.append({"pair_force_N": F, "strengths_Pa": strengths, "mean_strength_Pa": mean,
+                           "porosity_mean": sum(porosities) / len(porosities) if porosities else None,
                            "run_ids": [s["run_id"] for s in got]})
         if abs(mean / target_Pa - 1.0) <= tolerance:
             break

@@ -217,3 +217,13 @@ def test_bulk_command_without_bulk_sweeps_is_refused(tmp_path, capsys):
     err = capsys.readouterr().err
     assert status == 2 and "no bulk sweep" in err, "expected exit 2 and 'no bulk sweep', got %r %r" % (status, err)
     assert not (tmp_path / "r").exists(), "expected nothing written"
+
+
+def test_a_bulk_key_added_later_keeps_earlier_bulk_summaries():
+    """bulk.rolling_in_preparation came after the first bulk study: a summary without it, made from
+    the same parameters, is the run's own at the value that means 'as before' (true), not at false."""
+    q = params.load(overrides=["bulk.test=uniaxial"])
+    stored = {"params": {k: v for k, v in q.items() if k != "bulk.rolling_in_preparation"}}
+    assert planning.same_params(stored, q), "expected the earlier summary to count at rolling_in_preparation true"
+    r = q.with_overrides([("bulk.rolling_in_preparation", False)])
+    assert not planning.same_params(stored, r), "expected it not to count for rolling_in_preparation false"
