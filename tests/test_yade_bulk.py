@@ -124,3 +124,30 @@ def test_small_packing_bookkeeping_and_reproducibility(yade_exe, tmp_path):
     with open(log) as fh:
         header = fh.readline().strip().split(",")
     assert tuple(header) == BULK_LOG_COLUMNS, "expected the bulk log's columns %r, got %r" % (BULK_LOG_COLUMNS, header)
+
+
+def test_bulk_command_quick_profile_end_to_end(yade_exe, tmp_path):
+    """`python -m analysis bulk --profile quick --no-calibration`: two 150-sphere tests through the
+    runner; the table, the groups, the figures and the report section agree with the summaries."""
+    import pandas as pd
+    from analysis.records import bulk_record
+    res = tmp_path / "res"
+    proc = subprocess.run(["/usr/bin/python3", "-m", "analysis", "bulk", "--profile", "quick", "--no-calibration",
+                           "--results-dir", str(res)], capture_output=True, text=True, timeout=900, cwd=ROOT)
+    assert proc.returncode == 0, "expected exit 0; stderr: %s" % proc.stderr[-2000:]
+    summaries, bad = bulk_record.read_bulk_summaries(str(res / "bulk" / "runs"))
+    assert len(summaries) == 2 and not bad, "expected the quick profile's 2 tests, got %d (%r)" % (len(summaries), bad)
+    df = pd.read_csv(res / "bulk" / "bulk.csv")
+    for s in summaries:
+        row = df[df["run_id"] == s["run_id"]].iloc[0]
+        assert row["peak_stress_Pa"] == pytest.approx(s["peak_stress_Pa"], rel=1e-12), \
+            "expected the table's strength to be the summary's"
+        assert row["n_spheres"] == 150 and s["plan"]["n_spheres"] == 150, "expected 150 spheres"
+    groups = pd.read_csv(res / "bulk" / "bulk_groups.csv")
+    mean = sum(s["peak_stress_Pa"] for s in summaries) / 2
+    assert len(groups) == 1 and groups["peak_stress_Pa_mean"].iloc[0] == pytest.approx(mean, rel=1e-12), \
+        "expected one configuration whose mean is the two seeds' mean %r" % mean
+    md = (res / "bulk" / "bulk.md").read_text()
+    assert md.count("2 tests;") == 1, "expected the section to count the 2 tests once"
+    assert (res / "bulk" / "figures" / "bulk_ratio.png").exists(), "expected the ratio figure"
+    assert not (res / "bulk" / "bulk_calibration.json").exists(), "expected no calibration with --no-calibration"
