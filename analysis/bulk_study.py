@@ -33,6 +33,11 @@ CALIBRATION_TOLERANCE = 0.05
 CALIBRATION_MAX_ITERATIONS = 5
 
 
+def _plain(obj):
+    """``obj`` with numpy scalars (the sweeps' grid values) made plain Python for JSON."""
+    return json.loads(json.dumps(obj, default=lambda x: x.item() if hasattr(x, "item") else str(x)))
+
+
 def paths(results_dir):
     root = os.path.join(results_dir, "bulk")
     return {"root": root, "runs": os.path.join(root, "runs"), "calibration_runs": os.path.join(root, "calibration_runs"),
@@ -159,6 +164,7 @@ def run_bulk(p, results_dir, jobs=None, force=False, runner_mode="inprocess", st
             cal["law_values_seed_max"] = law_values(p, cal["seed_force_max_N"])
         cal["pair_law_values"] = law_values(p, cal["pair_force_F_vdW1_N"])
         cal["ratio_at_F_vdW1"] = float(ratio.mean()) if len(ratio) else None
+        cal = _plain(cal)
         atomic_write_json(where["calibration"], cal)
         failed += cal.get("failed_runs", 0)
     from analysis.figures import bulk as bulk_figures
@@ -166,8 +172,8 @@ def run_bulk(p, results_dir, jobs=None, force=False, runner_mode="inprocess", st
     from analysis.report import bulk_section
     md = bulk_section.section(p, df, grouped, cal, figs, results_dir)
     atomic_write_text(where["markdown"], md)
-    atomic_write_json(where["findings"], {"groups": json.loads(grouped.to_json(orient="records")),
-                                          "rate_check": bulk_findings.rate_check(df), "calibration": cal})
+    atomic_write_json(where["findings"], _plain({"groups": json.loads(grouped.to_json(orient="records")),
+                                                 "rate_check": bulk_findings.rate_check(df), "calibration": cal}))
     out.write("Bulk study: %d tests (%d skipped, already done), results in %s\n" % (len(specs), skipped, where["root"]))
     out.write(bulk_section.headline(df, grouped, cal) + "\n")
     where["failed_runs"] = failed

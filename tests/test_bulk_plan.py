@@ -1,6 +1,7 @@
 """The bulk tensile test without YADE: closed forms, the plan, the control and read-out decisions,
 the run ids and identities, the findings, and the bulk calibration's root finding driven by a
 stub runner (docs/physics.md#bulk-tensile-test)."""
+import json
 import math
 import os
 
@@ -136,6 +137,9 @@ def test_bulk_sweeps_are_apart_from_the_study():
     base, seeds = bulk_study.calibration_base(p, bulk)
     assert base == {"bulk.test": "uniaxial"} and seeds == [1, 2, 3], \
         "expected the calibration on the first sweep's rolling-none tests, seeds 1-3; got %r %r" % (base, seeds)
+    # the grid's values are numpy scalars: the record made from them must still be JSON
+    assert json.loads(json.dumps(bulk_study._plain({"base": base, "seeds": seeds}))) == \
+        {"base": {"bulk.test": "uniaxial"}, "seeds": [1, 2, 3]}, "expected the calibration record's seeds as JSON"
 
 
 # ------------------------------------------------------------------ findings and the calibration
