@@ -58,21 +58,26 @@ def stress_strain(df, runs_dir, out_dir):
 
 
 def ratio_against_porosity(df, out_dir):
-    """sigma_DEM / sigma_t(eq 2) of each test against its porosity, by rolling resistance and test."""
+    """sigma_DEM / sigma_t(eq 2) of each test against its porosity: colour the rolling resistance,
+    marker the test (circle uniaxial, diamond isotropic), hollow where the rolling resistance also
+    acted in the preparation (a different, looser packing)."""
     ok = df[df["strength_ratio"].notna()]
     if not len(ok):
         return None
-    fig, ax = plt.subplots(figsize=(6, 4.2))
-    for (rolling, test), g in ok.groupby(["rolling", "test"]):
-        ax.scatter(g["porosity"], g["strength_ratio"], marker=ROLLING_MARKERS.get(rolling, "x"),
-                   facecolors=ROLLING_COLORS.get(rolling, "grey") if test == "uniaxial" else "none",
-                   edgecolors=ROLLING_COLORS.get(rolling, "grey"), label="%s, rolling %s (%d)" % (test, rolling, len(g)))
+    fig, ax = plt.subplots(figsize=(8.2, 4.4))
+    for (rolling, prep, test), g in ok.groupby(["rolling", "rolling_in_preparation", "test"]):
+        color = ROLLING_COLORS.get(rolling, "grey")
+        hollow = rolling != "none" and bool(prep)
+        where = "" if rolling == "none" else (", from the cloud on" if prep else ", in the test only")
+        ax.scatter(g["porosity"], g["strength_ratio"], marker="o" if test == "uniaxial" else "D", s=28,
+                   facecolors="none" if hollow else color, edgecolors=color,
+                   label="%s, rolling %s%s (%d)" % (test, rolling, where, len(g)))
     ax.axhline(1.0, color="k", ls="--", lw=0.8, label="eq (2)")
     ax.set_yscale("log")
     ax.set_xlabel("porosity $\\varepsilon$ of the unloaded packing")
     ax.set_ylabel("$\\sigma_{DEM} / \\sigma_t$(eq 2)")
     ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=7, loc="lower right")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     ax.set_title("Bulk strength of packings whose contacts pull off at F")
     return _save(fig, out_dir, "bulk_ratio")
 

@@ -11,14 +11,16 @@ import pandas as pd
 from analysis.records.schema import MAX_STRAIN, PEAKED
 
 #: The columns of the bulk table, one row per test (units in the names).
-TABLE_COLUMNS = ("run_id", "test", "outcome", "n_spheres", "seed", "rolling", "friction", "compaction_friction",
+TABLE_COLUMNS = ("run_id", "test", "outcome", "n_spheres", "seed", "rolling", "rolling_in_preparation", "friction",
+                 "compaction_friction", "compaction_strain_rate_1_s", "unloading_strain_rate_1_s",
                  "pair_force_N", "porosity", "coordination", "mechanical_coordination", "rattlers",
                  "peak_stress_Pa", "peak_strain", "rumpf_molerus_strength_Pa", "rumpf_strength_Pa",
                  "strength_ratio", "rumpf_ratio", "coordination_porosity_product", "inertial_number_at_peak",
                  "quasi_static", "strain_rate_1_s", "strain_rate_factor", "steps", "wall_time_s",
                  "adhesion_relative_difference")
 #: A configuration: the tests that differ only by their seed.
-GROUP_KEYS = ("test", "n_spheres", "rolling", "friction", "compaction_friction", "pair_force_N", "strain_rate_factor")
+GROUP_KEYS = ("test", "n_spheres", "rolling", "rolling_in_preparation", "friction", "compaction_friction",
+              "compaction_strain_rate_1_s", "unloading_strain_rate_1_s", "pair_force_N", "strain_rate_factor")
 #: Outcomes whose peak is a strength (max-strain: a lower bound, still shown).
 STRENGTH_OUTCOMES = (PEAKED, MAX_STRAIN)
 
@@ -34,7 +36,11 @@ def table(summaries):
         rows.append({
             "run_id": s.get("run_id"), "test": s.get("test"), "outcome": s.get("outcome"),
             "n_spheres": plan.get("n_spheres"), "seed": plan.get("seed"), "rolling": plan.get("rolling"),
+            # keys added after the first bulk study: its summaries lack them, at the "as before" value
+            "rolling_in_preparation": bool(params.get("bulk.rolling_in_preparation", True)),
             "friction": plan.get("friction"), "compaction_friction": plan.get("compaction_friction"),
+            "compaction_strain_rate_1_s": params.get("bulk.compaction_strain_rate_1_s"),
+            "unloading_strain_rate_1_s": params.get("bulk.unloading_strain_rate_1_s"),
             "pair_force_N": plan.get("pair_force_N"), "porosity": s.get("porosity"),
             "coordination": s.get("coordination"), "mechanical_coordination": s.get("mechanical_coordination"),
             "rattlers": s.get("rattlers"), "peak_stress_Pa": peak, "peak_strain": s.get("peak_strain"),

@@ -26,7 +26,11 @@ def _pm(mean, sd, digits=3):
 def _group_rows(grouped):
     rows = []
     for _, g in grouped.iterrows():
-        rows.append([g["test"], int(g["n_spheres"]), g["rolling"], number(g["compaction_friction"], 3),
+        rolling = g["rolling"] if g["rolling"] == "none" else "%s (%s)" % (
+            g["rolling"], "from the cloud on" if g["rolling_in_preparation"] else "in the test only")
+        rows.append([g["test"], int(g["n_spheres"]), rolling, number(g["compaction_friction"], 3),
+                     "%s / %s" % (number(g["compaction_strain_rate_1_s"], 3), number(g["unloading_strain_rate_1_s"], 3)),
+                     number(g["strain_rate_factor"], 3),
                      number(g["pair_force_N"], 4), int(g["seeds"]),
                      _pm(g["porosity_mean"], g["porosity_sd"], 4), _pm(g["coordination_mean"], g["coordination_sd"]),
                      _pm(g["coordination_porosity_product_mean"], g["coordination_porosity_product_sd"]),
@@ -121,10 +125,12 @@ def section(p, df, grouped, cal, figs, results_dir):
     out += ["%d tests; %d give no quasi-static strength (outcome or inertial number above bulk.max_inertial_number "
             "= %s) and are left out of the means." % (len(df), len(bad), number(p["bulk.max_inertial_number"], 3)), ""]
     if len(grouped):
-        out += [markdown_table(["test", "N", "rolling", "μ compaction", "F [N]", "seeds", "ε", "z", "z ε",
+        out += [markdown_table(["test", "N", "rolling", "μ compaction", "rates [1/s]", "rate ×", "F [N]", "seeds", "ε", "z", "z ε",
                                 "σ_DEM [Pa]", "σ_t eq (2) [Pa]", "σ_DEM / σ_t", "range", "σ_DEM / Rumpf(z)"],
                                _group_rows(grouped)), "",
-                "Means ± standard deviation over the seeds; σ_t of eq (2) at each packing's porosity. Eq (2) and "
+                "Means ± standard deviation over the seeds; σ_t of eq (2) at each packing's porosity; rates: the "
+                "compaction's and the unloading's largest strain rates; rate ×: the tension's strain rate over the default "
+                "(bulk.strain_rate_factor). Eq (2) and "
                 "Rumpf's form agree only where z ε = π (here z ε is %s–%s)."
                 % (number(df["coordination_porosity_product"].min(), 3),
                    number(df["coordination_porosity_product"].max(), 3)), ""]
