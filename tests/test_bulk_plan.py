@@ -231,3 +231,15 @@ def test_a_bulk_key_added_later_keeps_earlier_bulk_summaries():
     assert planning.same_params(stored, q), "expected the earlier summary to count at rolling_in_preparation true"
     r = q.with_overrides([("bulk.rolling_in_preparation", False)])
     assert not planning.same_params(stored, r), "expected it not to count for rolling_in_preparation false"
+
+
+def test_a_pulloff_summary_keeps_no_bulk_key():
+    """A pull-off run's record is what it was before the bulk test existed (the default study's
+    records compare equal with the session start's: bench/compare_results.py)."""
+    from analysis.simulation.runid import recorded_params
+    p = params.load()
+    kept = recorded_params(p)
+    assert not [k for k in kept if k.startswith("bulk.")] and len(kept) == len(p) - len(
+        [k for k in p if k.startswith("bulk.")]), "expected every key but the bulk ones kept"
+    q = p.with_overrides([("bulk.test", "uniaxial")])
+    assert recorded_params(q) == dict(q), "expected a bulk test to keep every key"

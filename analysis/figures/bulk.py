@@ -47,7 +47,8 @@ def stress_strain(df, runs_dir, out_dir):
             drawn += 1
         ax.axhline(1.0, color="k", ls="--", lw=0.8)
         ax.set_title("%s tension (%d tests)" % (test, len(sub)))
-        ax.set_xlabel("strain [%]")
+        ax.set_xscale("log")   # the contacts break within ~1e-4 of strain; the tail runs to the stop
+        ax.set_xlabel("strain [%] (log)")
         ax.grid(alpha=0.3)
         if seen:
             ax.legend(fontsize=8)

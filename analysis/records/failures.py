@@ -11,6 +11,7 @@ run's record, and a resumed study makes the run again (``runner.is_done``).
 import os
 import traceback
 
+from analysis.simulation.runid import recorded_params
 from analysis.records.io import atomic_write_json, json_clean
 from analysis.records.schema import ERROR, EXIT_STATUS
 
@@ -37,7 +38,7 @@ def failure_summary(run_id, outcome, reason, params=None, **fields):
     could not be loaded); ``fields``: what the writer adds (``traceback_tail``, ``process``,
     ``batch_log_tail``, ...).  No force: the force fields are null and ``stable`` is false (no
     valid result; reduce flags the record log-missing, and no analysis counts it)."""
-    p = dict(params) if params is not None else {}
+    p = recorded_params(params) if params is not None else {}
     s = {"run_id": run_id, "law": p.get("simulation.law"), "protocol": p.get("simulation.protocol"),
          "outcome": outcome, "outcome_reason": reason, "stable": False, "exit_status": EXIT_STATUS[outcome],
          "peak_tensile_force_N": None, "reference_force_N": None, "relative_error": None,

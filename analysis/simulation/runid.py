@@ -68,3 +68,9 @@ def bulk_run_id(p):
              "F" + (_fmt(force) if force is not None else "vdW1"), params_hash(p)]
     text = "_".join(parts)
     return "".join(c if (c.isalnum() or c in "-_.+") else "_" for c in text)
+
+
+def recorded_params(p):
+    """The parameters a run's summary keeps: all of ``p`` less the bulk keys of a pull-off run (it
+    ignores them; its summaries stay as they were before the bulk test existed)."""
+    return {k: v for k, v in p.items() if not (k.startswith(BULK_PREFIX) and p.get("bulk.test", "off") == "off")}

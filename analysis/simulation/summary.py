@@ -14,6 +14,7 @@ from typing import List, Optional
 from analysis.numerics import stability
 from analysis.physics import references
 from analysis.records.io import json_clean
+from analysis.simulation.runid import recorded_params
 from analysis.records.schema import (EXIT_STATUS, FINAL_HOLD, LOG_COLUMN_DOC, LOG_INDEX, PHASE_NAMES,
                                      UNSTABLE, WALL_TIME)
 
@@ -309,7 +310,7 @@ def build_summary(p, ctx, result, run_id):
         "scene": result.scene,
         "notes": _notes(ctx, result),
         "yade_version": result.yade_version,
-        "params": dict(p),
+        "params": recorded_params(p),
         "overrides": [list(o) if isinstance(o, tuple) else o for o in getattr(p, "overrides", [])],
         "params_file": getattr(p, "path", None),
         "log": run_id + ".csv",
