@@ -118,6 +118,27 @@ def law_values(p, force_N):
             "linear.energy_density_J_m3": inverse.linear_energy_density_for_force(force_N, E, Rs, R)}
 
 
+def shear_part(p, summaries, tensile_groups, where, results_dir, out=sys.stdout):
+    """The shear tests among ``summaries`` (docs/physics.md#shear-test): shear.csv, the loci
+    (shear_locus.json), the figure, and their fragment appended to bulk.md; nothing without them."""
+    from analysis.findings import shear as shear_findings
+    df = shear_findings.table(summaries)
+    if not len(df):
+        return
+    F1 = references.target_forces(p)["F_vdW1_N"]
+    loci = shear_findings.loci(df, p["material.cohesion_Pa"], p["material.internal_friction_angle_deg"], F1,
+                               tensile_groups)
+    atomic_write_text(os.path.join(where["root"], "shear.csv"), df.to_csv(index=False))
+    atomic_write_json(os.path.join(where["root"], "shear_locus.json"), {"loci": loci, "sign": "normal stress positive "
+                      "in compression (-sigma_zz of utils.getStress), tau = (sigma_xz + sigma_zx) / 2"})
+    from analysis.figures import shear as shear_figures
+    from analysis.report import shear_section
+    figs = shear_figures.draw(loci, where["figures"])
+    with open(where["markdown"], "a", encoding="utf-8") as fh:
+        fh.write("\n" + shear_section.section(p, df, loci, figs, results_dir))
+    out.write(shear_section.headline(loci) + "\n")
+
+
 def run_bulk(p, results_dir, jobs=None, force=False, runner_mode="inprocess", stream=sys.stderr, out=sys.stdout,
              scheduler="local", new_parameter_set=False, names=None, do_calibrate=True):
     """The whole bulk study; returns the paths written and ``failed_runs``."""
@@ -136,8 +157,9 @@ def run_bulk(p, results_dir, jobs=None, force=False, runner_mode="inprocess", st
     grouped = bulk_findings.groups(df)
     atomic_write_text(where["groups"], grouped.to_csv(index=False))
     cal = None
-    if do_calibrate:
-        base, seeds = calibration_base(p, specs)
+    tensile = [s for s in specs if s.overrides.get("bulk.test") != "shear"]
+    if do_calibrate and tensile:
+        base, seeds = calibration_base(p, tensile)
         target = references.target_forces(p)["tensile_strength_Pa"]
         first = df[df["run_id"].isin([s.run_id for s in specs if {k: v for k, v in s.overrides.items()
                                                                    if k != "bulk.seed"} == base])]
@@ -167,5 +189,6 @@ def run_bulk(p, results_dir, jobs=None, force=False, runner_mode="inprocess", st
                                           "rate_check": bulk_findings.rate_check(df), "calibration": cal})
     out.write("Bulk study: %d tests (%d skipped, already done), results in %s\n" % (len(specs), skipped, where["root"]))
     out.write(bulk_section.headline(df, grouped, cal) + "\n")
+    shear_part(p, summaries, grouped, where, results_dir, out)
     where["failed_runs"] = failed
     return where

@@ -218,3 +218,21 @@ sweeps:
     set: {bulk.test: uniaxial, bulk.compaction_strain_rate_1_s: 2.0, bulk.unloading_strain_rate_1_s: 0.04}
     grid:
       bulk.seed: [1, 2, 3]
+  # --- shear tests (docs/physics.md#shear-test): one yield point per run, after a pre-shear at
+  # bulk.preshear_stress_Pa (null: bulk.consolidation_stress_Pa); four normal stresses, three
+  # seeds, at the pair calibration's F_vdW,1 and at a bulk-corrected force measured for 500
+  # spheres (seed 1: 12.07 Pa at F_vdW,1 and 256.6 Pa at 1.43e-5 N, log-log secant onto the
+  # measured 160.8 Pa: 9.62e-6 N).  Rate: I = 2.5e-3 at the pre-shear stress; compaction at 40 /s.
+  bulk_shear:
+    description: yield points of the simple-shear test, contacts pulling off at F_vdW,1
+    set: {bulk.test: shear, bulk.inertial_number: 2.5e-3, bulk.compaction_strain_rate_1_s: 40.0}
+    grid:
+      bulk.normal_stress_ratio: [0.2, 0.4, 0.6, 0.8]
+      bulk.seed: [1, 2, 3]
+  bulk_shear_corrected:
+    description: yield points of the simple-shear test at the bulk-corrected pair force (500 spheres)
+    set: {bulk.test: shear, bulk.inertial_number: 2.5e-3, bulk.compaction_strain_rate_1_s: 40.0,
+          bulk.pair_force_N: 9.62e-6}
+    grid:
+      bulk.normal_stress_ratio: [0.2, 0.4, 0.6, 0.8]
+      bulk.seed: [1, 2, 3]

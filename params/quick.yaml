@@ -71,3 +71,21 @@ sweeps:
   bulk_size: null
   bulk_rate: null
   bulk_preparation: null
+  # shear tests, CI-sized (docs/physics.md#shear-test): 150 spheres, three normal stresses, two
+  # seeds, at the pair calibration's F_vdW,1 and at the bulk-corrected force the quick bulk
+  # calibration gives for 150 spheres (9.62e-6 N, bulk_calibration.json of `python -m analysis
+  # bulk --profile quick`).  The shear's rate: I = 2.5e-3 at the pre-shear stress; the compaction
+  # at 40 /s (the pre-shear sets the packing's state; both documented in docs/physics.md#shear-test).
+  bulk_shear:
+    description: yield points of the simple-shear test, contacts pulling off at F_vdW,1 (quick)
+    set: {bulk.test: shear, bulk.n_spheres: 150, bulk.inertial_number: 2.5e-3, bulk.compaction_strain_rate_1_s: 40.0}
+    grid:
+      bulk.normal_stress_ratio: [0.25, 0.5, 0.75]
+      bulk.seed: [1, 2]
+  bulk_shear_corrected:
+    description: yield points of the simple-shear test at the bulk-corrected pair force (quick)
+    set: {bulk.test: shear, bulk.n_spheres: 150, bulk.inertial_number: 2.5e-3, bulk.compaction_strain_rate_1_s: 40.0,
+          bulk.pair_force_N: 9.62e-6}
+    grid:
+      bulk.normal_stress_ratio: [0.25, 0.5, 0.75]
+      bulk.seed: [1, 2]

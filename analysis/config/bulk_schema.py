@@ -8,8 +8,9 @@ Merged into analysis.config.schema.SCHEMA.
 from analysis.config.spec import Spec, _at_least_one, _choice, _non_negative, _open_unit, _positive
 
 #: The bulk tests: off (a pull-off run), uniaxial (tension along z at zero lateral stress),
-#: isotropic (equal tension on the three axes).
-BULK_TESTS = ("off", "uniaxial", "isotropic")
+#: isotropic (equal tension on the three axes), shear (one yield point of a periodic simple-shear
+#: test after a pre-shear: analysis/simulation/shear.py).
+BULK_TESTS = ("off", "uniaxial", "isotropic", "shear")
 #: Rolling resistance at the contacts: none (free rolling), moment (YADE's Mindlin moment law: a
 #: rolling stiffness and a plastic limit eta R |F_n|), locked (no particle rotates: the upper bound).
 ROLLING_RESISTANCES = ("none", "moment", "locked")
@@ -22,7 +23,8 @@ def _at_least_ten(v):
 BULK_SCHEMA = {
     "bulk.test": Spec(str, "-", _choice(BULK_TESTS), "off",
                       "bulk tensile test of a periodic packing: off (the run is a pull-off), uniaxial (strain "
-                      "rate along z, zero lateral stress) or isotropic (the same strain rate on x, y, z)"),
+                      "rate along z, zero lateral stress), isotropic (the same strain rate on x, y, z) or shear (one "
+                      "yield point of a simple-shear test after a pre-shear, docs/physics.md#shear-test)"),
     "bulk.n_spheres": Spec(int, "-", _at_least_ten, 500, "number of equal spheres (radius particle.radius_m)"),
     "bulk.seed": Spec(int, "-", _non_negative, 1, "random seed of the initial cloud (a fixed seed repeats the run)"),
     "bulk.pair_force_N": Spec(float, "N", _positive, None,
@@ -85,5 +87,37 @@ BULK_SCHEMA = {
     "bulk.lateral_gain": Spec(float, "-", _positive, 0.5,
                               "uniaxial only: lateral strain-rate change per row, in axial rates per unit "
                               "lateral stress / reference stress (the zero-lateral-stress control)"),
+    # --- the shear test (bulk.test: shear; docs/physics.md#shear-test); neutral for the other tests
+    "bulk.preshear_stress_Pa": Spec(float, "Pa", _positive, None,
+                                    "shear only: normal stress (compression) of the consolidation and the pre-shear; "
+                                    "null: bulk.consolidation_stress_Pa (the paper gives no pre-shear stress)", True,
+                                    plausible=(1e-2, 1e7)),
+    "bulk.normal_stress_ratio": Spec(float, "-", _open_unit, 0.5,
+                                     "shear only: the yield point's normal stress / the pre-shear stress (a yield "
+                                     "locus takes 3-4 of them, e.g. 0.2-0.8)"),
+    "bulk.preshear_strain": Spec(float, "-", _positive, 0.3,
+                                 "shear only: shear strain of the pre-shear (to the steady state; the summary's "
+                                 "preshear_relative_change checks it)"),
+    "bulk.max_shear_strain": Spec(float, "-", _positive, 0.3,
+                                  "shear only: end of the shear to failure (outcome max-strain: the largest shear "
+                                  "stress is taken) and the cap of the shear relief"),
+    "bulk.peak_confirm_strain": Spec(float, "-", _positive, 0.04,
+                                     "shear only: the shear stress peaked once its largest (window-averaged) value "
+                                     "held over this much further shear strain"),
+    "bulk.peak_window_strain": Spec(float, "-", _non_negative, 0.01,
+                                    "shear only: shear strain over which the logged rows are averaged for the peak "
+                                    "(the shear stress of a few hundred spheres fluctuates; 0: one row)"),
+    "bulk.normal_stress_gain": Spec(float, "-", _non_negative, 0.4,
+                                    "shear only: proportional gain of the normal-stress control: velGrad_zz in shear "
+                                    "rates per unit (normal stress error / pre-shear stress)"),
+    "bulk.normal_stress_integral_gain": Spec(float, "-", _non_negative, 0.02,
+                                             "shear only: integral gain of the normal-stress control, per logged row "
+                                             "(removes the offset a pure proportional control leaves under dilatancy)"),
+    "bulk.normal_stress_tolerance": Spec(float, "-", _open_unit, 0.05,
+                                         "shear only: the normal-stress reduction ends when the normal stress is "
+                                         "within this x its target on three rows in a row"),
+    "bulk.steady_tolerance": Spec(float, "-", _open_unit, 0.1,
+                                  "shear only: the pre-shear is steady when tau / sigma of its last quarter differs "
+                                  "from the quarter before by less than this (relative)"),
     "bulk.max_steps": Spec(int, "-", _at_least_one, 3_000_000, "hard cap on the time steps of all stages"),
 }

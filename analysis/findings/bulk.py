@@ -27,6 +27,8 @@ def table(summaries):
     """One row per bulk summary (a DataFrame with TABLE_COLUMNS)."""
     rows = []
     for s in summaries:
+        if s.get("test") == "shear":   # a yield point of the shear test: analysis.findings.shear
+            continue
         plan = s.get("plan") or {}
         unload = (s.get("stages") or {}).get("unloading") or {}
         params = s.get("params") or {}

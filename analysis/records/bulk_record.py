@@ -24,17 +24,40 @@ BULK_LOG_COLUMN_DOC = {
     "unbalanced_force": "-; YADE's utils.unbalancedForce() at the end of the row",
 }
 BULK_LOG_COLUMNS = tuple(BULK_LOG_COLUMN_DOC)
+#: The shear test's log columns (every stage's rows: analysis/simulation/shear.py), with unit and
+#: meaning.  Normal and shear stress as a shear tester gives them (compression positive); the
+#: stress components as YADE gives them (tension positive).
+SHEAR_LOG_COLUMN_DOC = {
+    "time_s": "s; simulated time at the end of the row's samples",
+    "step": "-; step index at the end of the row's samples",
+    "stage": "-; index in analysis.simulation.shear.STAGES: 0 preshear, 1 relief, 2 reduction, 3 shear",
+    "shear_strain": "-; the cell's shear strain since the pre-shear began (the integral of L_xz dt)",
+    "stage_shear_strain": "-; shear strain since the row's stage began (negative in the relief)",
+    "normal_stress_Pa": "Pa; -sigma_zz (compression positive), mean of the row's bulk.smoothing_samples samples",
+    "shear_stress_Pa": "Pa; (sigma_xz + sigma_zx) / 2, positive against a positive L_xz, mean of the row's samples",
+    "stress_xx_Pa": "Pa; sigma_xx (YADE's sign, tension positive), mean of the row's samples",
+    "stress_yy_Pa": "Pa; sigma_yy (YADE's sign)",
+    "stress_zz_Pa": "Pa; sigma_zz (YADE's sign)",
+    "stress_xz_Pa": "Pa; sigma_xz (YADE's sign)",
+    "stress_zx_Pa": "Pa; sigma_zx (YADE's sign)",
+    "rate_zz_1_s": "1/s; the cell's L_zz during the row (the normal-stress control's output)",
+    "porosity": "-; porosity of the cell at the end of the row",
+    "contacts": "-; number of contacts at the end of the row",
+    "unbalanced_force": "-; YADE's utils.unbalancedForce() at the end of the row",
+}
+SHEAR_LOG_COLUMNS = tuple(SHEAR_LOG_COLUMN_DOC)
 #: Every key of a bulk test's summary (analysis.simulation.bulk.summary): "unit; meaning".
 BULK_SUMMARY_FIELD_DOC = {
     "run_id": "text; the test's id (the file stem of its summary and log)",
     "kind": "text; bulk",
-    "test": "text; uniaxial or isotropic",
-    "outcome": "text; peaked, max-strain or unstable (analysis.records.schema)",
+    "test": "text; uniaxial, isotropic or shear",
+    "outcome": "text; peaked, max-strain or unstable (analysis.records.schema); shear: peaked once the peak "
+               "held over bulk.peak_confirm_strain, max-strain at bulk.max_shear_strain",
     "outcome_reason": "text; why the preparation did not converge, or null",
     "stable": "bool; false for an unstable test",
     "peak_stress_Pa": "Pa; the largest averaged loading stress: the packing's tensile strength",
     "peak_strain": "-; the strain at that peak",
-    "porosity": "-; porosity of the unloaded packing",
+    "porosity": "-; porosity of the unloaded packing (shear: at the end of the pre-shear)",
     "coordination": "-; 2 N_c / N of the unloaded packing",
     "mechanical_coordination": "-; the same without rattlers (fewer than 2 contacts, removed repeatedly)",
     "rattlers": "-; number of rattlers",
@@ -47,22 +70,41 @@ BULK_SUMMARY_FIELD_DOC = {
     "quasi_static": "bool; inertial_number_at_peak <= bulk.max_inertial_number",
     "rows": "-; logged rows of the tension stage",
     "stages": "dict; compaction and unloading (porosity, contacts, coordination, stress, steps, converged; "
-              "the unloading's adhesion_relative_difference) and tension (steps, strain rate)",
+              "the unloading's adhesion_relative_difference) and tension (steps, strain rate); shear: compaction, "
+              "preshear, relief, reduction, shear (the packing's state at each stage's end, steps, rows, ended)",
     "wall_time_s": "s; wall-clock time of the whole test",
     "yade_version": "text; YADE's version",
     "plan": "dict; the resolved plan (analysis.simulation.bulk.BulkPlan.as_dict)",
     "params": "dict; every resolved parameter",
     "steps": "-; time steps of all stages",
+    # --- the shear test only (test shear: analysis.simulation.shear.summary); stresses
+    # compression positive, as a shear tester reports them
+    "preshear_stress_Pa": "Pa; shear: the normal stress of the pre-shear (target)",
+    "normal_stress_target_Pa": "Pa; shear: the yield point's target normal stress, ratio x preshear_stress_Pa",
+    "normal_stress_ratio": "-; shear: bulk.normal_stress_ratio",
+    "peak_shear_stress_Pa": "Pa; shear: the yield point's shear stress, the largest window mean of tau",
+    "peak_normal_stress_Pa": "Pa; shear: the yield point's normal stress, the mean of sigma_n over the same rows",
+    "peak_shear_strain": "-; shear: shear strain of the shear to failure at the peak",
+    "peak_stress_ratio": "-; shear: peak_shear_stress_Pa / peak_normal_stress_Pa",
+    "preshear_shear_stress_Pa": "Pa; shear: mean tau over the pre-shear's last quarter (the steady state)",
+    "preshear_normal_stress_Pa": "Pa; shear: mean sigma_n over the pre-shear's last quarter",
+    "preshear_stress_ratio": "-; shear: sum tau / sum sigma_n over the pre-shear's last quarter",
+    "preshear_relative_change": "-; shear: relative change of that ratio from the quarter before",
+    "preshear_steady": "bool; shear: |preshear_relative_change| <= bulk.steady_tolerance",
+    "normal_stress_mean_deviation": "-; shear: (mean sigma_n - target) / target over the shear to failure",
+    "normal_stress_max_deviation": "-; shear: largest |sigma_n - target| / target over its rows",
+    "shear_rate_1_s": "1/s; shear: the shear rate L_xz (bulk.inertial_number at the pre-shear stress)",
     "summary_path": "text; where the summary was written (not stored in the file)",
 }
 #: The summary's kind (a pull-off summary has none).
 BULK_KIND = "bulk"
 
 
-def write_bulk_record(out_dir, run_id, summary, rows):
-    """Write the log, then the summary, each atomically; returns the summary's path."""
+def write_bulk_record(out_dir, run_id, summary, rows, columns=BULK_LOG_COLUMNS):
+    """Write the log (``columns``: BULK_LOG_COLUMNS, or SHEAR_LOG_COLUMNS for a shear test), then
+    the summary, each atomically; returns the summary's path."""
     os.makedirs(out_dir, exist_ok=True)
-    atomic_write_text(log_path(out_dir, run_id), log_csv_text(BULK_LOG_COLUMNS, rows))
+    atomic_write_text(log_path(out_dir, run_id), log_csv_text(columns, rows))
     return atomic_write_json(summary_path(out_dir, run_id), summary)
 
 

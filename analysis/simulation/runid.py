@@ -18,7 +18,12 @@ HASH_NEUTRAL = {"simulation.socket_shape": "pyramid", "simulation.hole_radius_m"
                 "simulation.settle_samples": 5, "simulation.settle_force_change": 1e-2,
                 "simulation.settle_kinetic_energy_ratio": 1e-4, "simulation.settle_acceleration_ratio": 1e-2,
                 # bulk tests: added after the first bulk study, at the value that means "as before"
-                "bulk.rolling_in_preparation": True}
+                "bulk.rolling_in_preparation": True,
+                # the shear test's keys (analysis/simulation/shear.py): a tensile test ignores them
+                "bulk.preshear_stress_Pa": None, "bulk.normal_stress_ratio": 0.5, "bulk.preshear_strain": 0.3,
+                "bulk.max_shear_strain": 0.3, "bulk.peak_confirm_strain": 0.04, "bulk.peak_window_strain": 0.01,
+                "bulk.normal_stress_gain": 0.4, "bulk.normal_stress_integral_gain": 0.02,
+                "bulk.normal_stress_tolerance": 0.05, "bulk.steady_tolerance": 0.1}
 
 
 #: The prefix of the bulk tensile test's keys: a pull-off run (``bulk.test`` off) ignores them.
