@@ -81,20 +81,26 @@ def test_control_law_sign_and_clamp():
 
 
 def test_control_holds_the_target_under_dilatancy():
-    """On the model packing (a = 1, the measured order; dilatancy 0.2 shear rates): the PI control
-    removes the error to 1e-9; a proportional control alone leaves the closed-form offset
-    dilatancy ref / kp; the loop stays stable at a = 4 (inside 4 / (2 kp + ki) = 4.9)."""
+    """On the model packing (a = 0.25, the order measured per sample at I = 2.5e-3; dilatancy 0.2
+    shear rates), with the default gains: the PI control removes the error to 1e-9; a proportional
+    control alone leaves the closed-form offset dilatancy ref / kp; the loop stays stable at
+    a = 0.8 (inside 4 / (2 kp + ki) = 0.95)."""
     ref, target = 1000.0, 500.0
-    pi = shear_sim.NormalStressControl(0.4, 0.02, 5.0, ref)
-    s = _model_packing(pi, 1.0, 0.2, target, ref, 3000, 1000.0)
+    p = params.load(overrides=["bulk.test=shear"])
+    kp, ki = p["bulk.normal_stress_gain"], p["bulk.normal_stress_integral_gain"]
+    pi = shear_sim.NormalStressControl(kp, ki, 5.0, ref)
+    s = _model_packing(pi, 0.25, 0.2, target, ref, 3000, 1000.0)
     assert abs(s[-1] - target) <= 1e-9 * ref, "expected the PI control at its target, got %r" % s[-1]
-    p_only = shear_sim.NormalStressControl(0.4, 0.0, 5.0, ref)
-    s = _model_packing(p_only, 1.0, 0.2, target, ref, 3000, 1000.0)
-    assert s[-1] - target == pytest.approx(0.2 * ref / 0.4, rel=1e-9), \
-        "expected the proportional offset dilatancy ref / kp = 500 Pa, got %r" % (s[-1] - target)
-    stiff = shear_sim.NormalStressControl(0.4, 0.02, 5.0, ref)
-    s = _model_packing(stiff, 4.0, 0.2, target, ref, 3000, 1000.0)
-    assert abs(s[-1] - target) <= 1e-6 * ref, "expected the loop stable at a = 4, got %r" % s[-1]
+    p_only = shear_sim.NormalStressControl(kp, 0.0, 5.0, ref)
+    s = _model_packing(p_only, 0.25, 0.2, target, ref, 3000, 1000.0)
+    assert s[-1] - target == pytest.approx(0.2 * ref / kp, rel=1e-9), \
+        "expected the proportional offset dilatancy ref / kp = 100 Pa, got %r" % (s[-1] - target)
+    stiff = shear_sim.NormalStressControl(kp, ki, 5.0, ref)
+    s = _model_packing(stiff, 0.8, 0.2, target, ref, 3000, 1000.0)
+    assert abs(s[-1] - target) <= 1e-6 * ref, "expected the loop stable at a = 0.8, got %r" % s[-1]
+    unstable = shear_sim.NormalStressControl(kp, ki, 5.0, ref, limit=1e9)
+    s = _model_packing(unstable, 1.0, 0.2, target, ref, 300, 1000.0)
+    assert abs(s[-1] - target) > ref, "expected the loop unstable at a = 1.0 (beyond 0.95), got %r" % s[-1]
 
 
 # ------------------------------------------------------------------ stages and the peak

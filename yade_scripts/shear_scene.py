@@ -40,9 +40,11 @@ class _Shearing:
         """One logged row at shear rate ``shear_rate`` (signed) with the normal stress driven to
         ``target_Pa``; returns (tau, sigma_n) of the row (means of its samples)."""
         O, bp = self.O, self.bp
-        O.cell.velGrad = self.Matrix3(0, 0, shear_rate, 0, 0, 0, 0, 0, self.rate_zz)
         acc = [[0.0] * 3 for _ in range(3)]
+        rates = 0.0
         for _ in range(bp.smoothing_samples):
+            O.cell.velGrad = self.Matrix3(0, 0, shear_rate, 0, 0, 0, 0, 0, self.rate_zz)
+            rates += self.rate_zz / bp.smoothing_samples
             # O.step, not O.run(n, True): the wait of O.run costs about 40 ms a call (measured:
             # 2.0 ms a step in chunks of 20 against 0.13 ms with O.step, 100 spheres)
             for _ in range(bp.sample_steps):
@@ -51,15 +53,17 @@ class _Shearing:
             for i in range(3):
                 for j in range(3):
                     acc[i][j] += float(s[i, j]) / bp.smoothing_samples
+            # the control acts on every sample: once a row (200 steps) it lagged the dilatancy at
+            # the peak by 15-50 % of the target (measured, 150 spheres)
+            self.rate_zz = self.control.rate(-float(s[2, 2]), target_Pa)
         # the applied gradient's shear strain: d(gamma) = L_xz dt exactly, whatever L_zz does
         self.strain += shear_rate * bp.row_steps * O.dt
         tau, sigma = shear_sim.shear_stress(acc), shear_sim.normal_stress(acc)
         contacts = sum(1 for i in O.interactions if i.isReal)
         self.rows.append([O.time, O.iter, shear_sim.STAGES.index(stage), self.strain, self.strain - stage_start_strain,
-                          sigma, tau, acc[0][0], acc[1][1], acc[2][2], acc[0][2], acc[2][0], self.rate_zz,
+                          sigma, tau, acc[0][0], acc[1][1], acc[2][2], acc[0][2], acc[2][0], rates,
                           bulk_physics.porosity(self.solid_m3, O.cell.volume), contacts,
                           float(self.utils.unbalancedForce())])
-        self.rate_zz = self.control.rate(sigma, target_Pa)
         return tau, sigma
 
     def stage(self, stage, shear_rate, target_Pa, done, max_steps):

@@ -107,11 +107,11 @@ BULK_SCHEMA = {
     "bulk.peak_window_strain": Spec(float, "-", _non_negative, 0.01,
                                     "shear only: shear strain over which the logged rows are averaged for the peak "
                                     "(the shear stress of a few hundred spheres fluctuates; 0: one row)"),
-    "bulk.normal_stress_gain": Spec(float, "-", _non_negative, 0.4,
-                                    "shear only: proportional gain of the normal-stress control: velGrad_zz in shear "
-                                    "rates per unit (normal stress error / pre-shear stress)"),
-    "bulk.normal_stress_integral_gain": Spec(float, "-", _non_negative, 0.02,
-                                             "shear only: integral gain of the normal-stress control, per logged row "
+    "bulk.normal_stress_gain": Spec(float, "-", _non_negative, 2.0,
+                                    "shear only: proportional gain of the normal-stress control, updated every stress "
+                                    "sample: velGrad_zz in shear rates per unit (normal stress error / pre-shear stress)"),
+    "bulk.normal_stress_integral_gain": Spec(float, "-", _non_negative, 0.2,
+                                             "shear only: integral gain of the normal-stress control, per stress sample "
                                              "(removes the offset a pure proportional control leaves under dilatancy)"),
     "bulk.normal_stress_tolerance": Spec(float, "-", _open_unit, 0.05,
                                          "shear only: the normal-stress reduction ends when the normal stress is "

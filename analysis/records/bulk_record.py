@@ -40,7 +40,7 @@ SHEAR_LOG_COLUMN_DOC = {
     "stress_zz_Pa": "Pa; sigma_zz (YADE's sign)",
     "stress_xz_Pa": "Pa; sigma_xz (YADE's sign)",
     "stress_zx_Pa": "Pa; sigma_zx (YADE's sign)",
-    "rate_zz_1_s": "1/s; the cell's L_zz during the row (the normal-stress control's output)",
+    "rate_zz_1_s": "1/s; the cell's mean L_zz over the row (the normal-stress control's output, set every sample)",
     "porosity": "-; porosity of the cell at the end of the row",
     "contacts": "-; number of contacts at the end of the row",
     "unbalanced_force": "-; YADE's utils.unbalancedForce() at the end of the row",

@@ -22,7 +22,7 @@ HASH_NEUTRAL = {"simulation.socket_shape": "pyramid", "simulation.hole_radius_m"
                 # the shear test's keys (analysis/simulation/shear.py): a tensile test ignores them
                 "bulk.preshear_stress_Pa": None, "bulk.normal_stress_ratio": 0.5, "bulk.preshear_strain": 0.3,
                 "bulk.max_shear_strain": 0.3, "bulk.peak_confirm_strain": 0.04, "bulk.peak_window_strain": 0.01,
-                "bulk.normal_stress_gain": 0.4, "bulk.normal_stress_integral_gain": 0.02,
+                "bulk.normal_stress_gain": 2.0, "bulk.normal_stress_integral_gain": 0.2,
                 "bulk.normal_stress_tolerance": 0.05, "bulk.steady_tolerance": 0.1}
 
 

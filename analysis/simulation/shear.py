@@ -87,17 +87,19 @@ def plan(p):
 
 
 class NormalStressControl:
-    """The normal stress held at a target by the cell's L_zz, a PI control updated once per logged
-    row.  The proportional part is analysis.simulation.bulk.lateral_rates' law (a rate change of
+    """The normal stress held at a target by the cell's L_zz, a PI control updated at every stress
+    sample (bulk.sample_steps).  The proportional part is analysis.simulation.bulk.lateral_rates' law (a rate change of
     ``gain`` shear rates per unit stress error / reference stress); the integral part removes the
     steady offset a proportional control leaves while the packing dilates or contracts under
     shear (it needs a non-zero L_zz at zero error).  Stresses positive in compression.
 
-    Why these gains: one row moves the stress by a K row_strain / sigma_ref per unit rate / shear
-    rate (K the packing's constrained modulus; measured a = 1.0 for 100 spheres at 1 kPa).  The
-    closed loop's poles solve z^2 + (a kp + a ki - 2) z + 1 - a kp = 0: with kp = 0.4, ki = 0.02
-    they are real (0.63 and 0.95 at a = 1: no oscillation; kp = 0.3, ki = 0.1 oscillated, measured)
-    and stay inside the unit circle up to a = 4 / (2 kp + ki) = 4.9 (docs/physics.md#shear-test)."""
+    Why these gains: one sample moves the stress by a = K sample_strain / sigma_ref per unit rate /
+    shear rate (K the packing's constrained modulus; a = 0.1 measured for 100 spheres at 1 kPa,
+    I = 1e-3, E = 2.5e8 Pa; a scales with I and K).  The closed loop's poles solve
+    z^2 + (a kp + a ki - 2) z + 1 - a kp = 0: with kp = 2, ki = 0.2 they are real at a = 0.1-0.25
+    (0.88 and 0.57 at a = 0.25: no oscillation) and stay inside the unit circle up to
+    a = 4 / (2 kp + ki) = 0.95, about 4 times the I = 2.5e-3 of the sweeps; a much stiffer
+    material (a real glass modulus) needs smaller gains (docs/physics.md#shear-test)."""
 
     def __init__(self, gain, integral_gain, shear_rate_1_s, reference_stress_Pa, limit=10.0):
         self.gain, self.integral_gain = gain, integral_gain
