@@ -212,6 +212,7 @@ def test_bulk_command_without_bulk_sweeps_is_refused(tmp_path, capsys):
     f = tmp_path / "p.yaml"
     f.write_text("extends: %s\nsweeps:\n%s" % (os.path.abspath("params/default.yaml"), "".join(
         "  %s: null\n" % n for n in ("bulk_uniaxial", "bulk_rolling_test_only", "bulk_porosity", "bulk_isotropic", "bulk_size", "bulk_rate",
+                                      "bulk_shear", "bulk_shear_corrected",
                                       "bulk_preparation"))))
     status = main(["bulk", "--params", str(f), "--results-dir", str(tmp_path / "r")])
     err = capsys.readouterr().err

@@ -177,9 +177,6 @@ def run(p, out_dir, run_id, write=True):
     import yade
     import yade.config
     from yade import utils
-    if p["bulk.test"] == "shear":   # a yield point of the shear test: yade_scripts/shear_scene.py
-        from yade_scripts import shear_scene
-        return shear_scene.run(p, out_dir, run_id, write=write)
     wall0 = time.monotonic()
     bp = bulk_sim.plan(p)
     O, ip2, tri = _build(bp)

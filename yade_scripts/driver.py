@@ -38,6 +38,9 @@ def run(p, out_dir, run_id=None, write=True, scene_hook=None):
     right after the scene is built (the benchmark adds engines with it).
     """
     import yade.config
+    if p["bulk.test"] == "shear":   # a yield point of the shear test (yade_scripts/shear_scene.py)
+        from . import shear_scene
+        return shear_scene.run(p, out_dir, run_id or bulk_run_id(p), write=write)
     if p["bulk.test"] != "off":   # a bulk tensile test, not a pull-off (yade_scripts/bulk_scene.py)
         from . import bulk_scene
         return bulk_scene.run(p, out_dir, run_id or bulk_run_id(p), write=write)

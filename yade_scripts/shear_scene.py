@@ -4,8 +4,8 @@ Purpose: the test the user ran on the powder (a ring shear tester: pre-shear, th
 failure at a smaller normal stress), made on a DEM packing whose contacts pull off at F, so that
 its yield locus (C, phi: analysis/findings/shear.py) can be set beside the measured one
 (docs/physics.md#shear-test).  Every decision (rate, control, stage ends, peak, summary) is plain
-Python in analysis/simulation/shear.py; this file steps YADE.  Handed over by bulk_scene.run when
-``bulk.test`` is shear.
+Python in analysis/simulation/shear.py; this file steps YADE.  Called by driver.run when
+``bulk.test`` is shear (not through bulk_scene.run, whose helpers it imports: no import cycle).
 
 MATERIAL, GEOMETRY, ENGINES  those of yade_scripts/bulk_scene.py (its _build, _adhesion_on,
            _rolling_on, _packing_state, reused): Hertz-Mindlin with DMT adhesion, pull-off F.
