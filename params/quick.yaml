@@ -89,3 +89,10 @@ sweeps:
     grid:
       bulk.normal_stress_ratio: [0.25, 0.5, 0.75]
       bulk.seed: [1, 2]
+  bulk_shear_frictional:
+    description: "the reference without adhesion (a pair force of 1e-10 N, 1e-4 of F_vdW,1): the locus that friction and dilatancy alone give (quick)"
+    set: {bulk.test: shear, bulk.n_spheres: 150, bulk.inertial_number: 2.5e-3, bulk.compaction_strain_rate_1_s: 40.0,
+          bulk.pair_force_N: 1.0e-10}
+    grid:
+      bulk.normal_stress_ratio: [0.25, 0.5, 0.75]
+      bulk.seed: [1, 2]

@@ -223,8 +223,9 @@ def test_quick_profile_shear_sweeps_and_calibration_base():
     p = params.load("params/quick.yaml")
     specs = sweep.expand(p, kind="bulk")
     shear = [s for s in specs if s.overrides.get("bulk.test") == "shear"]
-    assert len(shear) == 12, "expected 3 normal stresses x 2 seeds x 2 pair forces, got %d" % len(shear)
-    assert {s.overrides.get("bulk.pair_force_N") for s in shear} == {None, 9.62e-6}, "expected F_vdW,1 and 9.62e-6 N"
+    assert len(shear) == 18, "expected 3 normal stresses x 2 seeds x 3 pair forces, got %d" % len(shear)
+    assert {s.overrides.get("bulk.pair_force_N") for s in shear} == {None, 9.62e-6, 1e-10}, \
+        "expected F_vdW,1, the bulk-corrected 9.62e-6 N and the adhesion-free reference 1e-10 N"
     tensile = [s for s in specs if s.overrides.get("bulk.test") != "shear"]
     base, seeds = bulk_study.calibration_base(p, tensile)
     assert base["bulk.test"] == "uniaxial", "expected the calibration on the tensile tests, got %r" % base
