@@ -68,7 +68,8 @@ def section(p, df, loci, figs, results_dir):
                                 "C / tan φ [Pa]", "σ_t tensile test [Pa]"], rows), "",
                 "Measured (%s): C = %s Pa, φ = %s°, so σ_t = C / tan φ = %s Pa (eq 1). Per seed: mean ± standard "
                 "deviation of the seeds' own fits. σ_t tensile test: the uniaxial bulk test's mean strength at the "
-                "same pair force and N (– where the tensile sweeps do not hold that force)."
+                "same pair force and N (– where the tensile sweeps do not hold that force; at the bulk-corrected force "
+                "it is the measured σ_t by construction, within the calibration's tolerance)."
                 % (p.path and os.path.basename(p.path) or "the parameter file", number(m["measured_cohesion_Pa"], 4),
                    number(m["measured_friction_angle_deg"], 4), number(m["measured_tensile_strength_Pa"], 4)), ""]
         steady = sum(loc["steady_preshears"] for loc in loci)
