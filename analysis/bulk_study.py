@@ -129,8 +129,7 @@ def shear_part(p, summaries, tensile_groups, where, results_dir, out=sys.stdout)
     loci = shear_findings.loci(df, p["material.cohesion_Pa"], p["material.internal_friction_angle_deg"], F1,
                                tensile_groups)
     atomic_write_text(os.path.join(where["root"], "shear.csv"), df.to_csv(index=False))
-    atomic_write_json(os.path.join(where["root"], "shear_locus.json"), {"loci": loci, "sign": "normal stress positive "
-                      "in compression (-sigma_zz of utils.getStress), tau = (sigma_xz + sigma_zx) / 2"})
+    atomic_write_json(os.path.join(where["root"], "shear_locus.json"), {"loci": loci, "sign": shear_findings.SIGNS})
     from analysis.figures import shear as shear_figures
     from analysis.report import shear_section
     figs = shear_figures.draw(loci, where["figures"])

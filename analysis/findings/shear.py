@@ -13,6 +13,7 @@ import pandas as pd
 
 from analysis.physics import targets
 from analysis.records.schema import MAX_STRAIN, PEAKED
+from analysis.simulation.shear import SIGN_CONVENTION as SIGNS  # noqa: F401 - the loci's signs, the summaries'
 
 SHEAR = "shear"
 #: The columns of the shear table, one row per yield point (units in the names).

@@ -79,6 +79,7 @@ BULK_SUMMARY_FIELD_DOC = {
     "steps": "-; time steps of all stages",
     # --- the shear test only (test shear: analysis.simulation.shear.summary); stresses
     # compression positive, as a shear tester reports them
+    "sign_convention": "text; shear: the signs of the record's stresses (analysis.simulation.shear.SIGN_CONVENTION)",
     "preshear_stress_Pa": "Pa; shear: the normal stress of the pre-shear (target)",
     "normal_stress_target_Pa": "Pa; shear: the yield point's target normal stress, ratio x preshear_stress_Pa",
     "normal_stress_ratio": "-; shear: bulk.normal_stress_ratio",

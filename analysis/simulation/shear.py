@@ -26,6 +26,10 @@ from analysis.records.schema import MAX_STRAIN, PEAKED, UNSTABLE
 from analysis.simulation import bulk as bulk_sim
 
 SHEAR = "shear"
+#: The record's sign convention, written into every shear summary.
+SIGN_CONVENTION = ("normal stress positive in compression (sigma_n = -sigma_zz of utils.getStress, which is negative "
+                   "in compression); shear stress tau = (sigma_xz + sigma_zx) / 2, positive against a positive L_xz; "
+                   "the log's stress_*_Pa columns keep YADE's sign")
 #: The stages of one run, in order; the log's ``stage`` column holds their index.
 STAGES = ("preshear", "relief", "reduction", "shear")
 
@@ -232,7 +236,7 @@ def summary(p, bp, run_id, stages, curve, shear_sigmas, wall_time_s, yade_versio
     inertial = (bulk_physics.inertial_number(bp.shear_rate_1_s, bp.diameter_m, bp.density_kg_m3, sigma)
                 if sigma and sigma > 0 else None)
     out = {"run_id": run_id, "kind": "bulk", "test": SHEAR, "outcome": outcome, "outcome_reason": outcome_reason,
-           "stable": outcome != UNSTABLE,
+           "stable": outcome != UNSTABLE, "sign_convention": SIGN_CONVENTION,
            "preshear_stress_Pa": bp.preshear_stress_Pa, "normal_stress_target_Pa": bp.normal_stress_Pa,
            "normal_stress_ratio": bp.normal_stress_ratio,
            "peak_shear_stress_Pa": tau, "peak_normal_stress_Pa": sigma, "peak_shear_strain": curve.peak_strain,
