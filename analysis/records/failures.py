@@ -11,7 +11,7 @@ run's record, and a resumed study makes the run again (``runner.is_done``).
 import os
 import traceback
 
-from analysis.simulation.runid import recorded_params
+from analysis.records.schema import recorded_params
 from analysis.records.io import atomic_write_json, json_clean
 from analysis.records.schema import ERROR, EXIT_STATUS
 

@@ -121,6 +121,18 @@ HEADLINE = ("run_id", "law", "protocol", "outcome", "stable", "exit_status", "pe
             # a bulk tensile test's (analysis/simulation/bulk.py; absent from a pull-off's line)
             "peak_stress_Pa", "strength_ratio")
 
+# ---------------------------------------------------------------- the recorded parameters -------
+#: The prefix of the bulk tensile test's keys: a pull-off run (``bulk.test`` off) ignores them.
+BULK_PREFIX = "bulk."
+
+
+def recorded_params(p):
+    """The parameters a run's summary keeps: all of ``p`` less the bulk keys of a pull-off run (it
+    ignores them; its summaries stay as they were before the bulk test existed)."""
+    pulloff = p.get("bulk.test", "off") == "off"
+    return {k: v for k, v in p.items() if not (pulloff and k.startswith(BULK_PREFIX))}
+
+
 # ---------------------------------------------------------------- laws -------------------------
 # The model vocabulary lives in the physics layer (a leaf too); re-exported for the records' readers.
 from analysis.physics.catalogue import (COHESIVE_LAWS, LAW_DISPLAY_NAME, LAW_PARAMETER_KEY,  # noqa: E402,F401

@@ -6,6 +6,8 @@ The strings must not change: a resumed study finds the runs it already made by t
 import hashlib
 import json
 
+from analysis.records.schema import BULK_PREFIX, recorded_params  # noqa: F401 - a leaf (stdlib only); re-exported
+
 
 def _fmt(v):
     return ("%.6g" % v) if isinstance(v, float) else str(v)
@@ -26,8 +28,6 @@ HASH_NEUTRAL = {"simulation.socket_shape": "pyramid", "simulation.hole_radius_m"
                 "bulk.normal_stress_tolerance": 0.05, "bulk.steady_tolerance": 0.1}
 
 
-#: The prefix of the bulk tensile test's keys: a pull-off run (``bulk.test`` off) ignores them.
-BULK_PREFIX = "bulk."
 
 
 def is_neutral(key, p):
@@ -74,8 +74,3 @@ def bulk_run_id(p):
     text = "_".join(parts)
     return "".join(c if (c.isalnum() or c in "-_.+") else "_" for c in text)
 
-
-def recorded_params(p):
-    """The parameters a run's summary keeps: all of ``p`` less the bulk keys of a pull-off run (it
-    ignores them; its summaries stay as they were before the bulk test existed)."""
-    return {k: v for k, v in p.items() if not (k.startswith(BULK_PREFIX) and p.get("bulk.test", "off") == "off")}

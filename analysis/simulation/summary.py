@@ -14,7 +14,7 @@ from typing import List, Optional
 from analysis.numerics import stability
 from analysis.physics import references
 from analysis.records.io import json_clean
-from analysis.simulation.runid import recorded_params
+from analysis.records.schema import recorded_params
 from analysis.records.schema import (EXIT_STATUS, FINAL_HOLD, LOG_COLUMN_DOC, LOG_INDEX, PHASE_NAMES,
                                      UNSTABLE, WALL_TIME)
 
