@@ -232,7 +232,7 @@ sweeps:
   bulk_shear_corrected:
     description: yield points of the simple-shear test at the bulk-corrected pair force (500 spheres)
     set: {bulk.test: shear, bulk.inertial_number: 2.5e-3, bulk.compaction_strain_rate_1_s: 40.0,
-          bulk.pair_force_N: 9.62e-6}
+          bulk.pair_force_N: 9.96e-6}   # the bulk-corrected force of the default bulk study (bulk_calibration.json: 9.957e-6 N)
     grid:
       bulk.normal_stress_ratio: [0.2, 0.4, 0.6, 0.8]
       bulk.seed: [1, 2, 3]

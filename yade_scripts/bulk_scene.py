@@ -45,7 +45,8 @@ class _Stage:
         while not done():
             if self.O.iter - start >= self.max_steps:
                 return self.O.iter - start, False
-            self.O.run(chunk, True)
+            for _ in range(chunk):   # O.step, not O.run(n, True), whose wait costs tens of ms a call
+                self.O.step()
         return self.O.iter - start, True
 
 
@@ -158,7 +159,8 @@ def _tension(O, utils, bp, Matrix3):
             O.cell.velGrad = Matrix3(rate, 0, 0, 0, rate, 0, 0, 0, rate)
         acc = [0.0, 0.0, 0.0]
         for _ in range(bp.smoothing_samples):
-            O.run(bp.sample_steps, True)
+            for _ in range(bp.sample_steps):
+                O.step()
             s = utils.getStress()
             for k in range(3):
                 acc[k] += float(s[k, k]) / bp.smoothing_samples
