@@ -127,12 +127,15 @@ def test_small_packing_bookkeeping_and_reproducibility(yade_exe, tmp_path):
 
 
 def test_bulk_command_quick_profile_end_to_end(yade_exe, tmp_path):
-    """`python -m analysis bulk --profile quick --no-calibration`: two 150-sphere tests through the
-    runner; the table, the groups, the figures and the report section agree with the summaries."""
+    """`python -m analysis bulk --profile quick --name bulk_uniaxial --no-calibration`: the quick
+    profile's two 150-sphere tensile tests through the runner (its shear sweeps, 18 runs, are left
+    to tests/test_yade_shear.py's small one); the table, the groups, the figures and the report
+    section agree with the summaries."""
     import pandas as pd
     from analysis.records import bulk_record
     res = tmp_path / "res"
-    proc = subprocess.run(["/usr/bin/python3", "-m", "analysis", "bulk", "--profile", "quick", "--no-calibration",
+    proc = subprocess.run(["/usr/bin/python3", "-m", "analysis", "bulk", "--profile", "quick", "--name", "bulk_uniaxial",
+                           "--no-calibration",
                            "--results-dir", str(res)], capture_output=True, text=True, timeout=900, cwd=ROOT)
     assert proc.returncode == 0, "expected exit 0; stderr: %s" % proc.stderr[-2000:]
     summaries, bad = bulk_record.read_bulk_summaries(str(res / "bulk" / "runs"))
