@@ -119,7 +119,7 @@ HEADLINE = ("run_id", "law", "protocol", "outcome", "stable", "exit_status", "pe
             "peak_overlap_m", "reference_force_N", "relative_error", "signed_relative_error", "max_overlap_m",
             "dt_fraction", "steps", "wall_time_s", "summary_path", "curve_max_relative_deviation",
             # a bulk tensile test's (analysis/simulation/bulk.py; absent from a pull-off's line)
-            "peak_stress_Pa", "strength_ratio")
+            "peak_stress_Pa", "strength_ratio", "peak_shear_stress_Pa", "peak_normal_stress_Pa")
 
 # ---------------------------------------------------------------- the recorded parameters -------
 #: The prefix of the bulk tensile test's keys: a pull-off run (``bulk.test`` off) ignores them.

@@ -157,6 +157,8 @@ SUMMARY_FIELD_DOC = {
     # --- a bulk tensile test's headline (its whole summary: analysis.records.bulk_record.BULK_SUMMARY_FIELD_DOC)
     "peak_stress_Pa": "Pa; bulk test: the largest averaged loading stress (the packing's tensile strength)",
     "strength_ratio": "-; bulk test: peak_stress_Pa / eq (2)'s strength at the packing's porosity",
+    "peak_shear_stress_Pa": "Pa; shear test: the yield point's shear stress (the peak of tau)",
+    "peak_normal_stress_Pa": "Pa; shear test: the normal stress at that peak (compression positive)",
 }
 
 SUMMARY_FIELDS = tuple(SUMMARY_FIELD_DOC)

@@ -27,7 +27,11 @@ class Progress:
         elapsed = time.monotonic() - self.start
         rate = elapsed / self.done
         eta = rate * (self.total - self.done)
-        if result.get("peak_stress_Pa") is not None:   # a bulk test: its strength and eq (2)'s ratio
+        if result.get("peak_shear_stress_Pa") is not None:   # a shear test: its yield point
+            shown = "tau=%-11s sigma=%-7s" % ("%.4g" % result["peak_shear_stress_Pa"],
+                                              "%.4g" % result["peak_normal_stress_Pa"]
+                                              if result.get("peak_normal_stress_Pa") is not None else "-")
+        elif result.get("peak_stress_Pa") is not None:   # a bulk test: its strength and eq (2)'s ratio
             value, ratio = result["peak_stress_Pa"], result.get("strength_ratio")
             shown = "sigma=%-11s /eq2=%-7s" % ("%.4g" % value, "%.3g" % ratio if ratio is not None else "-")
         else:
