@@ -51,8 +51,11 @@ def test_the_lookup_scan_sees_a_renamed_key(tmp_path):
 
 
 def test_headline_and_law_parameters_are_summary_fields():
+    """Every RUN-RESULT field is a pull-off summary's field, or a bulk test's (its own table)."""
+    from analysis.records.bulk_record import BULK_SUMMARY_FIELD_DOC
     names = set(HEADLINE) | {n for n in LAW_PARAMETER_NAME.values() if n}
-    assert sorted(names - set(SUMMARY_FIELD_DOC)) == [], "expected every RUN-RESULT field in the table"
+    assert sorted(names - set(SUMMARY_FIELD_DOC) - set(BULK_SUMMARY_FIELD_DOC)) == [], \
+        "expected every RUN-RESULT field in the table"
 
 
 def test_every_field_has_a_unit_and_a_meaning():

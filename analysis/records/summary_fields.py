@@ -154,11 +154,6 @@ SUMMARY_FIELD_DOC = {
     "batch_log_tail": "list; crashed: the batch log's last lines",
     # --- added by the runner to the RUN-RESULT line and its results (not in the file)
     "summary_path": "text; path of the summary file",
-    # --- a bulk tensile test's headline (its whole summary: analysis.records.bulk_record.BULK_SUMMARY_FIELD_DOC)
-    "peak_stress_Pa": "Pa; bulk test: the largest averaged loading stress (the packing's tensile strength)",
-    "strength_ratio": "-; bulk test: peak_stress_Pa / eq (2)'s strength at the packing's porosity",
-    "peak_shear_stress_Pa": "Pa; shear test: the yield point's shear stress (the peak of tau)",
-    "peak_normal_stress_Pa": "Pa; shear test: the normal stress at that peak (compression positive)",
 }
 
 SUMMARY_FIELDS = tuple(SUMMARY_FIELD_DOC)
