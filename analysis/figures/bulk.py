@@ -1,11 +1,11 @@
 """Figures of the bulk tensile tests: the stress-strain curves, and sigma_DEM / sigma_t(eq 2)
 against the packing's porosity, per rolling resistance (analysis.findings.bulk computed them)."""
-import os
 
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from analysis.figures.style import save  # noqa: E402
 from analysis.records import bulk_record  # noqa: E402
 
 ROLLING_MARKERS = {"none": "o", "moment": "s", "locked": "^"}
@@ -13,12 +13,8 @@ ROLLING_COLORS = {"none": "tab:blue", "moment": "tab:orange", "locked": "tab:gre
 
 
 def _save(fig, out_dir, name):
-    os.makedirs(out_dir, exist_ok=True)
-    png = os.path.join(out_dir, name + ".png")
-    fig.savefig(png, dpi=130, bbox_inches="tight")
-    fig.savefig(os.path.join(out_dir, name + ".pdf"), bbox_inches="tight")
-    plt.close(fig)
-    return png
+    """The project's one figure writer (analysis.figures.style.save: PNG and PDF, atomically); the PNG's path."""
+    return next(path for path in save(fig, out_dir, name) if path.endswith(".png"))
 
 
 def stress_strain(df, runs_dir, out_dir):

@@ -2,22 +2,19 @@
 per pair force) beside the measured locus tau = C + sigma tan(phi) (analysis.findings.shear).
 Stresses positive in compression (normal) and against the shear, as a shear tester gives them."""
 import math
-import os
 
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from analysis.figures.style import save  # noqa: E402
+
 COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown")
 
 
 def _save(fig, out_dir, name):
-    os.makedirs(out_dir, exist_ok=True)
-    png = os.path.join(out_dir, name + ".png")
-    fig.savefig(png, dpi=130, bbox_inches="tight")
-    fig.savefig(os.path.join(out_dir, name + ".pdf"), bbox_inches="tight")
-    plt.close(fig)
-    return png
+    """The project's one figure writer (analysis.figures.style.save: PNG and PDF, atomically); the PNG's path."""
+    return next(path for path in save(fig, out_dir, name) if path.endswith(".png"))
 
 
 def yield_loci(loci, out_dir):

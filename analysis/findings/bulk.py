@@ -59,7 +59,8 @@ def table(summaries):
     return pd.DataFrame(rows, columns=list(TABLE_COLUMNS))
 
 
-def _spread(values):
+def spread(values):
+    """mean, sd (ddof 1; None for one value), min, max and n of the finite values."""
     v = np.asarray([x for x in values if x is not None and math.isfinite(x)], dtype=float)
     if not len(v):
         return {"mean": None, "sd": None, "min": None, "max": None, "n": 0}
@@ -80,10 +81,10 @@ def groups(df):
         row["seeds"] = int(len(g))
         for col in ("peak_stress_Pa", "strength_ratio", "rumpf_ratio", "porosity", "coordination",
                     "coordination_porosity_product"):
-            sp = _spread(g[col].tolist())
+            sp = spread(g[col].tolist())
             row[col + "_mean"], row[col + "_sd"] = sp["mean"], sp["sd"]
             row[col + "_min"], row[col + "_max"] = sp["min"], sp["max"]
-        row["rumpf_molerus_strength_Pa_mean"] = _spread(g["rumpf_molerus_strength_Pa"].tolist())["mean"]
+        row["rumpf_molerus_strength_Pa_mean"] = spread(g["rumpf_molerus_strength_Pa"].tolist())["mean"]
         out.append(row)
     return pd.DataFrame(out)
 

@@ -11,6 +11,7 @@ import math
 import numpy as np
 import pandas as pd
 
+from analysis.findings.bulk import spread
 from analysis.physics import targets
 from analysis.records.schema import MAX_STRAIN, PEAKED
 from analysis.simulation.shear import SIGN_CONVENTION as SIGNS  # noqa: F401 - the loci's signs, the summaries'
@@ -76,13 +77,6 @@ def implied_tensile_strength(cohesion_Pa, tan_phi):
     return targets.tensile_strength(cohesion_Pa, math.degrees(math.atan(tan_phi)))
 
 
-def _spread(values):
-    v = np.asarray([x for x in values if x is not None and math.isfinite(x)], dtype=float)
-    if not len(v):
-        return {"mean": None, "sd": None, "min": None, "max": None, "n": 0}
-    return {"mean": float(v.mean()), "sd": float(v.std(ddof=1)) if len(v) > 1 else None,
-            "min": float(v.min()), "max": float(v.max()), "n": int(len(v))}
-
 
 def usable(df):
     """The yield points a locus is fitted to: outcome a yield point and quasi-static."""
@@ -126,8 +120,8 @@ def loci(df, cohesion_Pa, friction_angle_deg, F_vdW1_N, tensile_groups=None):
                 seeds[int(seed)] = fit
         row["per_seed"] = seeds
         row["seeds"] = sorted(int(s) for s in g["seed"].unique())
-        row["cohesion_seed"] = _spread([f["cohesion_Pa"] for f in seeds.values()])
-        row["friction_angle_seed"] = _spread([f["friction_angle_deg"] for f in seeds.values()])
+        row["cohesion_seed"] = spread([f["cohesion_Pa"] for f in seeds.values()])
+        row["friction_angle_seed"] = spread([f["friction_angle_deg"] for f in seeds.values()])
         row["points"] = [{"seed": int(r["seed"]), "normal_stress_Pa": float(r["peak_normal_stress_Pa"]),
                           "shear_stress_Pa": float(r["peak_shear_stress_Pa"]), "outcome": r["outcome"]}
                          for _, r in g.iterrows()]
