@@ -126,6 +126,20 @@ def law_values(p, force_N):
             "linear.energy_density_J_m3": inverse.linear_energy_density_for_force(force_N, E, Rs, R)}
 
 
+def base_tensile_groups(p, groups):
+    """The tensile configurations prepared and pulled as the parameter file's base values say
+    (compaction friction, preparation rates, strain rate factor, rolling in the preparation): the
+    ones a shear locus's tensile strength is compared with, not a denser or slower variant."""
+    if groups is None or not len(groups):
+        return groups
+    cf = p["bulk.compaction_friction"] if p["bulk.compaction_friction"] is not None else p["bulk.friction_coefficient"]
+    keep = ((groups["compaction_friction"] == cf) & (groups["strain_rate_factor"] == p["bulk.strain_rate_factor"])
+            & (groups["compaction_strain_rate_1_s"] == p["bulk.compaction_strain_rate_1_s"])
+            & (groups["unloading_strain_rate_1_s"] == p["bulk.unloading_strain_rate_1_s"])
+            & (groups["friction"] == p["bulk.friction_coefficient"]))
+    return groups[keep]
+
+
 def shear_part(p, summaries, tensile_groups, where, results_dir, out=sys.stdout):
     """The shear tests among ``summaries`` (docs/physics.md#shear-test): shear.csv, the loci
     (shear_locus.json), the figure, and their fragment appended to bulk.md; nothing without them."""
@@ -135,7 +149,7 @@ def shear_part(p, summaries, tensile_groups, where, results_dir, out=sys.stdout)
         return
     F1 = references.target_forces(p)["F_vdW1_N"]
     loci = shear_findings.loci(df, p["material.cohesion_Pa"], p["material.internal_friction_angle_deg"], F1,
-                               tensile_groups)
+                               base_tensile_groups(p, tensile_groups))
     atomic_write_text(os.path.join(where["root"], "shear.csv"), df.to_csv(index=False))
     atomic_write_json(os.path.join(where["root"], "shear_locus.json"), {"loci": loci, "sign": shear_findings.SIGNS})
     from analysis.figures import shear as shear_figures

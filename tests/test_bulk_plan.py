@@ -244,3 +244,17 @@ def test_a_pulloff_summary_keeps_no_bulk_key():
         [k for k in p if k.startswith("bulk.")]), "expected every key but the bulk ones kept"
     q = p.with_overrides([("bulk.test", "uniaxial")])
     assert recorded_params(q) == dict(q), "expected a bulk test to keep every key"
+
+
+def test_the_shear_locus_is_compared_with_the_base_tensile_configuration():
+    """Of two tensile configurations at the same force and N, the shear locus's comparison takes the
+    one prepared as the parameter file says (compaction friction 0.5), not the denser variant."""
+    import pandas as pd
+    p = params.load()
+    row = {"test": "uniaxial", "n_spheres": 500, "rolling": "none", "rolling_in_preparation": True,
+           "friction": 0.5, "compaction_strain_rate_1_s": 10.0, "unloading_strain_rate_1_s": 0.2,
+           "strain_rate_factor": 1.0, "pair_force_N": 1.07e-6}
+    groups = pd.DataFrame([dict(row, compaction_friction=0.0, peak_stress_Pa_mean=19.7),
+                           dict(row, compaction_friction=0.5, peak_stress_Pa_mean=12.7)])
+    base = bulk_study.base_tensile_groups(p, groups)
+    assert list(base["peak_stress_Pa_mean"]) == [12.7], "expected the base configuration alone, got %r" % base
