@@ -31,7 +31,7 @@ import pytest
 from analysis.config import params, sweep
 from analysis.paths import ROOT
 from analysis.records import failures
-from analysis.records.schema import CRASHED, ERROR, EXIT_STATUS, FAILURE_OUTCOMES, PULLED_OFF, WALL_TIME
+from analysis.records.schema import CRASHED, ERROR, EXIT_STATUS, FAILURE_OUTCOMES, PULLED_OFF, WALL_TIME, recorded_params
 from analysis.run import runner
 
 FAULTS_DIR = os.path.join(ROOT, "tests", "fault_injection")
@@ -152,7 +152,8 @@ def test_a_raising_run_is_its_record_and_the_batch_goes_on(sweep_file, tmp_path,
     assert s["outcome"] == ERROR and s["exit_status"] == EXIT_STATUS[ERROR] and s["peak_tensile_force_N"] is None
     assert s["outcome_reason"] == "RuntimeError: injected fault: run %s raises" % bad, s["outcome_reason"]
     assert s["traceback_tail"][-1] == s["outcome_reason"] and any("driver.run" in t for t in s["traceback_tail"])
-    assert s["params"] == dict(p.with_overrides(list(runs[1].overrides.items()))), "the resolved parameters"
+    assert s["params"] == recorded_params(p.with_overrides(list(runs[1].overrides.items()))), \
+        "expected the resolved parameters a pull-off record keeps (no bulk key)"
     assert not os.path.exists(os.path.join(runs_dir, bad + ".csv")), "an error record has no log"
     monkeypatch.delenv("COHESIVE_DEM_FAULTS")
     again = run_cli("run", "--params", path, "--name", "robust", "--runs-dir", runs_dir, "-j", "1")
