@@ -199,6 +199,9 @@ def run_bulk(p, results_dir, jobs=None, force=False, runner_mode="inprocess", st
             cal["law_values_seed_max"] = law_values(p, cal["seed_force_max_N"])
         cal["pair_law_values"] = law_values(p, cal["pair_force_F_vdW1_N"])
         cal["ratio_at_F_vdW1"] = float(ratio.mean()) if len(ratio) else None
+        # the base configuration's tests of the sweep, where the root finding started from
+        cal["sweep_point"] = {"pair_force_N": float(first["pair_force_N"].dropna().iloc[0]) if len(strengths) else None,
+                              "strengths_Pa": [float(x) for x in strengths]}
         cal = _plain(cal)
         atomic_write_json(where["calibration"], cal)
         failed += cal.get("failed_runs", 0)

@@ -90,6 +90,10 @@ def calibration(cal, out_dir):
         ax.scatter([it["pair_force_N"]], [it["mean_strength_Pa"]], color="k", marker="_", s=200)
         ax.annotate(str(k + 1), (it["pair_force_N"], it["mean_strength_Pa"]), fontsize=8, xytext=(4, 4),
                     textcoords="offset points")
+    start = cal.get("sweep_point") or {}
+    if start.get("pair_force_N") and start.get("strengths_Pa"):
+        ax.scatter([start["pair_force_N"]] * len(start["strengths_Pa"]), start["strengths_Pa"], color="grey",
+                   marker="x", s=20, label="the bulk sweep's seeds (start)")
     ax.axhline(cal["target_strength_Pa"], color="tab:red", ls="--", lw=1, label="measured $\\sigma_t$ (eq 1)")
     if cal.get("pair_force_F_vdW1_N"):
         ax.axvline(cal["pair_force_F_vdW1_N"], color="grey", ls=":", lw=1, label="$F_{vdW,1}$ (eq 2)")
@@ -98,7 +102,8 @@ def calibration(cal, out_dir):
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("pair pull-off force F [N]")
-    ax.set_ylabel("packing strength [Pa] (dots: seeds, bars: mean)")
+    ax.set_ylabel("packing strength [Pa]\n(dots: seeds, bars: mean, numbers: iteration)")
+    ax.set_title("Bulk-corrected calibration")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
     return _save(fig, out_dir, "bulk_calibration")
