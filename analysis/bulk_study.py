@@ -26,6 +26,7 @@ from analysis.records.io import atomic_write_json, atomic_write_text
 from analysis.run import runner
 from analysis.records.schema import FAILURE_OUTCOMES
 from analysis.run.progress import failure_counts
+from analysis.simulation.bulk import compaction_friction
 
 #: The bulk calibration stops once the seeds' mean strength is within this of the target
 #: (relative; the seed spread of 500 spheres is larger), or after CALIBRATION_MAX_ITERATIONS.
@@ -128,12 +129,12 @@ def law_values(p, force_N):
 
 def base_tensile_groups(p, groups):
     """The tensile configurations prepared and pulled as the parameter file's base values say
-    (compaction friction, preparation rates, strain rate factor, rolling in the preparation): the
-    ones a shear locus's tensile strength is compared with, not a denser or slower variant."""
+    (friction, compaction friction, preparation rates, strain rate factor): the ones a shear
+    locus's tensile strength is compared with, not a denser or slower variant (the rolling
+    resistance is chosen by analysis.findings.shear: none)."""
     if groups is None or not len(groups):
         return groups
-    cf = p["bulk.compaction_friction"] if p["bulk.compaction_friction"] is not None else p["bulk.friction_coefficient"]
-    keep = ((groups["compaction_friction"] == cf) & (groups["strain_rate_factor"] == p["bulk.strain_rate_factor"])
+    keep = ((groups["compaction_friction"] == compaction_friction(p)) & (groups["strain_rate_factor"] == p["bulk.strain_rate_factor"])
             & (groups["compaction_strain_rate_1_s"] == p["bulk.compaction_strain_rate_1_s"])
             & (groups["unloading_strain_rate_1_s"] == p["bulk.unloading_strain_rate_1_s"])
             & (groups["friction"] == p["bulk.friction_coefficient"]))

@@ -12,7 +12,7 @@ ROLLING_MARKERS = {"none": "o", "moment": "s", "locked": "^"}
 ROLLING_COLORS = {"none": "tab:blue", "moment": "tab:orange", "locked": "tab:green"}
 
 
-def _save(fig, out_dir, name):
+def save_png(fig, out_dir, name):
     """The project's one figure writer (analysis.figures.style.save: PNG and PDF, atomically); the PNG's path."""
     return next(path for path in save(fig, out_dir, name) if path.endswith(".png"))
 
@@ -51,7 +51,7 @@ def stress_strain(df, runs_dir, out_dir):
     axes[0].set_ylabel("stress / eq (2)'s $\\sigma_t$ at the packing's porosity")
     axes[0].text(0.02, 0.95, "dashed: eq (2), $F(1-\\varepsilon)/(\\varepsilon d^2)$", transform=axes[0].transAxes,
                  fontsize=8, va="top")
-    return _save(fig, out_dir, "bulk_stress_strain") if drawn else None
+    return save_png(fig, out_dir, "bulk_stress_strain") if drawn else None
 
 
 def ratio_against_porosity(df, out_dir):
@@ -76,7 +76,7 @@ def ratio_against_porosity(df, out_dir):
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     ax.set_title("Bulk strength of packings whose contacts pull off at F")
-    return _save(fig, out_dir, "bulk_ratio")
+    return save_png(fig, out_dir, "bulk_ratio")
 
 
 def calibration(cal, out_dir):
@@ -106,7 +106,7 @@ def calibration(cal, out_dir):
     ax.set_title("Bulk-corrected calibration")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
-    return _save(fig, out_dir, "bulk_calibration")
+    return save_png(fig, out_dir, "bulk_calibration")
 
 
 def draw(df, runs_dir, out_dir, cal=None):

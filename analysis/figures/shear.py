@@ -7,14 +7,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from analysis.figures.style import save  # noqa: E402
+from analysis.figures.bulk import save_png  # noqa: E402
 
 COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown")
-
-
-def _save(fig, out_dir, name):
-    """The project's one figure writer (analysis.figures.style.save: PNG and PDF, atomically); the PNG's path."""
-    return next(path for path in save(fig, out_dir, name) if path.endswith(".png"))
 
 
 def yield_loci(loci, out_dir):
@@ -53,7 +48,7 @@ def yield_loci(loci, out_dir):
     ax.set_title("Yield loci: DEM packings against the measured powder")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, loc="upper left")
-    return _save(fig, out_dir, "shear_yield_locus")
+    return save_png(fig, out_dir, "shear_yield_locus")
 
 
 def draw(loci, out_dir):

@@ -25,6 +25,12 @@ from analysis.records.schema import MAX_STRAIN, PEAKED, UNSTABLE
 
 
 
+def compaction_friction(p):
+    """The friction of the compaction: bulk.compaction_friction, or the test's when it is null."""
+    cf = p["bulk.compaction_friction"]
+    return p["bulk.friction_coefficient"] if cf is None else cf
+
+
 class BulkPlan:
     """Everything a bulk test needs, resolved from the parameters (SI units)."""
 
@@ -47,8 +53,7 @@ class BulkPlan:
         self.E_eff_Pa = contact.effective_modulus(self.youngs_modulus_Pa, self.poisson_ratio,
                                                   self.youngs_modulus_Pa, self.poisson_ratio)
         self.friction = p["bulk.friction_coefficient"]
-        cf = p["bulk.compaction_friction"]
-        self.compaction_friction = self.friction if cf is None else cf
+        self.compaction_friction = compaction_friction(p)
         self.consolidation_stress_Pa = p["bulk.consolidation_stress_Pa"]
         self.initial_porosity = p["bulk.initial_porosity"]
         self.compaction_strain_rate_1_s = p["bulk.compaction_strain_rate_1_s"]
@@ -162,8 +167,6 @@ class Curve:
         self.drop_ratio, self.max_strain = drop_ratio, max_strain
         self.peak_stress_Pa = -math.inf
         self.peak_strain = None
-        self.peak_index = None
-        self.count = 0
         self.last = None
 
     def add(self, strain, stress_Pa):
@@ -171,8 +174,7 @@ class Curve:
             self.last = UNSTABLE
             return
         if stress_Pa > self.peak_stress_Pa:
-            self.peak_stress_Pa, self.peak_strain, self.peak_index = stress_Pa, strain, self.count
-        self.count += 1
+            self.peak_stress_Pa, self.peak_strain = stress_Pa, strain
         if self.peak_stress_Pa > 0 and stress_Pa < self.drop_ratio * self.peak_stress_Pa:
             self.last = PEAKED
         elif strain >= self.max_strain:

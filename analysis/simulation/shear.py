@@ -156,7 +156,6 @@ class ShearCurve:
         self.peak_shear_stress_Pa = -math.inf
         self.peak_normal_stress_Pa = None
         self.peak_strain = None
-        self.peak_index = None
         self.last = None
 
     def add(self, strain, tau_Pa, sigma_n_Pa):
@@ -170,7 +169,6 @@ class ShearCurve:
             if tau > self.peak_shear_stress_Pa:
                 self.peak_shear_stress_Pa, self.peak_strain = tau, strain
                 self.peak_normal_stress_Pa = moving_mean(self.sigmas, self.window)
-                self.peak_index = len(self.taus) - 1
         if self.peak_strain is not None and strain - self.peak_strain >= self.confirm_strain:
             self.last = PEAKED
         elif strain >= self.max_strain:
